@@ -1,0 +1,63 @@
+# versor — the single entry point. `make help` lists the targets.
+# Each concern adds its rules in mk/<concern>.mk (included below) and appends
+# its test target to TEST_TARGETS; `make test` runs them in order and stops
+# at the first failure.
+
+SHELL       := /bin/bash
+BUILD       := build
+VENV        := .venv
+PY          := $(VENV)/bin/python
+APT         := tools/deps/apt.sh
+
+CC          ?= cc
+HOST_CC     := $(CC)
+WARN        := -Wall -Wextra -Wpedantic -Wdouble-promotion -Wconversion \
+               -Wfloat-conversion -Wfloat-equal -Wshadow -Wstrict-prototypes \
+               -Wmissing-prototypes -Werror
+# The library's recommended flags (README "Compiler flags"): no errno from
+# sqrtf, FMA contraction allowed (ISO -std=c99 turns it off otherwise).
+LIB_FLAGS   := -std=c99 $(WARN) -fno-math-errno -ffp-contract=fast
+OPT         ?= -O2
+CPPFLAGS    += -Iinclude
+
+LIB_SRCS    := $(sort $(wildcard src/*.c))
+LIB_OBJS    := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRCS))
+LIB         := $(BUILD)/libversor.a
+
+TEST_TARGETS :=
+
+.PHONY: all lib test help clean distclean
+all: lib
+lib: $(LIB)
+
+$(BUILD)/obj/%.o: src/%.c $(wildcard include/versor/*.h) | $(BUILD)/obj
+	$(HOST_CC) $(LIB_FLAGS) $(OPT) $(CPPFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJS)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/obj:
+	@mkdir -p $@
+
+-include $(sort $(wildcard mk/*.mk))
+
+# Runs every registered test target in order; the first failure stops it.
+test:
+	@set -e; for t in $(TEST_TARGETS); do \
+	  echo "==> make $$t"; $(MAKE) --no-print-directory $$t; done; \
+	echo "==> make test: all $(words $(TEST_TARGETS)) test targets passed"
+
+help:
+	@echo "make            build $(LIB)"
+	@echo "make test       every test: $(TEST_TARGETS)"
+	@echo "make sim        the main job: simulator -> vcan0 -> node -> LCM"
+	@echo "make bench      cycle and accuracy benchmarks"
+	@echo "make cross      cross builds for Cortex-M0+/M4F/M7/M33 and RV32IMF"
+	@echo "make clean      remove build/ (keeps .venv and build/vm downloads: make distclean)"
+
+clean:
+	rm -rf $(filter-out $(BUILD)/vm,$(wildcard $(BUILD)/*))
+
+distclean:
+	rm -rf $(BUILD) $(VENV)

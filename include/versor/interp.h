@@ -1,0 +1,25 @@
+/* Interpolation between rotations (seed 4.5). */
+#ifndef VERSOR_INTERP_H
+#define VERSOR_INTERP_H
+
+#include "quat.h"
+
+/* Spherical linear interpolation from a (t = 0) to b (t = 1) along the
+ * shorter arc (b is negated when a.b < 0), constant angular rate in t.
+ * Unit result for any finite inputs (they are normalised); t outside [0, 1]
+ * extrapolates. Nearly equal inputs use a series, antipodal ones (b = -a)
+ * give a. Non-finite input -> identity. */
+vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t);
+
+/* Normalised linear interpolation along the shorter arc: cheaper than slerp,
+ * same end points, non-constant rate. Unit result; degenerate -> a. */
+vsr_quat vsr_quat_nlerp(vsr_quat a, vsr_quat b, float t);
+
+/* The seed's 4.5 construction for unit U10, U20 (0-frame to 1- and 2-frames):
+ * with U21 = conj(U10) U20 = cos(phi21) + u21 sin(phi21), returns U_x0 = U10 (cos(phi) + u21 sin(phi)),
+ * the point at quaternion angle `phi` (half the rotation angle, 0..phi21)
+ * along the great circle from U10 to U20. No shortest-arc flip (the seed's
+ * form); vsr_quat_slerp is the usual shortest-path interface. */
+vsr_quat vsr_quat_interp_seed(vsr_quat u10, vsr_quat u20, float phi);
+
+#endif

@@ -1,0 +1,68 @@
+/* Rotations of vectors and conversions between representations
+ * (seed 3.3, 3.4, 4.3). A unit quaternion u = q_ab maps b-frame vectors into
+ * the a frame: v_a = u v_b u^-1. */
+#ifndef VERSOR_ROTATION_H
+#define VERSOR_ROTATION_H
+
+#include "quat.h"
+#include "vec3.h"
+
+/* v_a = u v_b u^-1 (seed 3.3), u = q_ab unit. As t = 2 u_v x v,
+ * v' = v + w t + u_v x t: 15 multiply-adds. A non-unit u also scales by |u|^2. */
+VSR_INLINE vsr_vec3 vsr_quat_rotate(vsr_quat u, vsr_vec3 v)
+{
+    vsr_vec3 uv = vsr_quat_ve(u);
+    vsr_vec3 t = vsr_vec3_scale(vsr_vec3_cross(uv, v), 2.0f);
+    return vsr_vec3_add(vsr_vec3_add(v, vsr_vec3_scale(t, u.w)), vsr_vec3_cross(uv, t));
+}
+
+/* v_b = u^-1 v_a u, the inverse rotation, u = q_ab unit. */
+VSR_INLINE vsr_vec3 vsr_quat_rotate_inv(vsr_quat u, vsr_vec3 v)
+{ return vsr_quat_rotate(vsr_quat_conj(u), v); }
+
+/* The seed's Q(a) = cos(a/2) + sin(a/2) a_hat (4.3): rotation by |a| about a.
+ * Full relative precision from |a| = 1e-38 up (series below 0.3 rad);
+ * non-finite a -> identity. w >= 0 only for |a| <= pi. */
+vsr_quat vsr_quat_from_rotvec(vsr_vec3 a);
+
+/* The seed's Q^-1(u) = 2 atan(|u_v| / u_r) u_hat (4.3), taking the short way:
+ * |result| in [0, pi] (u and -u give the same vector; at exactly pi the sign
+ * follows u_v). u need not be unit. Zero or non-finite u -> zero vector. */
+vsr_vec3 vsr_quat_to_rotvec(vsr_quat u);
+
+/* Rotation by `angle` rad about `axis` (any length). Zero or non-finite axis
+ * or angle -> identity. */
+vsr_quat vsr_quat_from_axis_angle(vsr_vec3 axis, float angle);
+
+/* The direction cosine matrix of u = q_ab: M v_b == vsr_quat_rotate(u, v_b),
+ * so C(q1 q2) = C(q1) C(q2). A non-unit u is normalised first; zero or
+ * non-finite u -> identity matrix. */
+vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
+
+/* The quaternion of M (w >= 0). Shepperd's method picks the best-conditioned
+ * pivot (exact near pi about any axis); one shifted power step on
+ * Bar-Itzhack's K matrix then makes it the nearest rotation (Frobenius) for a
+ * non-orthogonal M. Unit norm always; non-finite or zero M -> identity. */
+vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
+
+/* q = Rz(yaw) Ry(pitch) Rx(roll): body b from NED n, q_nb. w >= 0. */
+vsr_quat vsr_quat_from_euler(vsr_euler e);
+
+/* ZYX Euler angles of u = q_nb: roll in [-pi, pi], pitch in [-pi/2, pi/2],
+ * yaw in [-pi, pi]. Gimbal lock (|pitch| = pi/2 to float precision): roll is
+ * 0 and yaw carries the whole rotation about the vertical, so
+ * from_euler(to_euler(u)) is still u. Non-unit u is normalised; zero or
+ * non-finite u -> all zero. */
+vsr_euler vsr_quat_to_euler(vsr_quat u);
+
+/* The shortest rotation taking direction `from` to direction `to` (any
+ * lengths): rotate(q, from/|from|) == to/|to|, w >= 0. Antiparallel inputs ->
+ * a rotation by pi about an axis perpendicular to `from`. A zero or non-finite
+ * vector -> identity. */
+vsr_quat vsr_quat_from_two_vectors(vsr_vec3 from, vsr_vec3 to);
+
+/* Matrix helpers for the DCM: M v and A B. */
+vsr_vec3 vsr_mat3_mul_vec3(vsr_mat3 m, vsr_vec3 v);
+vsr_mat3 vsr_mat3_mul(vsr_mat3 a, vsr_mat3 b);
+
+#endif

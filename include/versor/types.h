@@ -1,0 +1,32 @@
+/* versor value types. All are small aggregates of float passed and returned
+ * by value: the ARM hard-float ABI keeps them in s-registers.
+ *
+ * Conventions (ARCHITECTURE.md):
+ *  - q = w + x i + y j + z k, Hamilton product (i j = k), scalar first: the
+ *    seed's [q1, q2, q3, q4].
+ *  - An attitude q_nb maps body-frame vectors into the navigation frame:
+ *    v_n = q_nb v_b q_nb^-1 (seed 3.3, 4.4). Navigation frame NED by default.
+ *  - Composition, seed 3.4: q_nc = q_nb (x) q_bc.
+ *  - rad, rad/s, seconds. q and -q are the same rotation; functions that
+ *    build a rotation from another representation return w >= 0 unless
+ *    documented otherwise.
+ */
+#ifndef VERSOR_TYPES_H
+#define VERSOR_TYPES_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+typedef struct { float w, x, y, z; } vsr_quat;        /* w + xi + yj + zk */
+typedef struct { float x, y, z; } vsr_vec3;
+typedef struct { float m[3][3]; } vsr_mat3;           /* row-major, m[row][col] */
+typedef struct { float roll, pitch, yaw; } vsr_euler; /* rad, ZYX: Rz(yaw) Ry(pitch) Rx(roll) */
+
+/* C99 inline: a definition in the header that every translation unit may
+ * inline; src/ emits the one external definition (an `extern inline`
+ * declaration) so each function also has an address. Needs C99 or later
+ * (not gnu89 inline semantics). */
+#define VSR_INLINE inline
+
+#endif
