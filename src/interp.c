@@ -1,0 +1,48 @@
+/* Interpolation between rotations: slerp, nlerp, and the seed's 4.5 form. */
+#include "versor/interp.h"
+#include "versor/vec3.h"
+
+/* Below this 4-D angle the slerp weights use their series (exact to float). */
+#define SLERP_SERIES_MAX 1e-3f
+
+vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t)
+{
+    if (!vsr_quat_is_finite(a) || !vsr_quat_is_finite(b) || !isfinite(t)) return vsr_quat_identity();
+    a = vsr_quat_normalize(a);
+    b = vsr_quat_normalize(b);
+    if (vsr_quat_dot(a, b) < 0.0f) b = vsr_quat_scale(b, -1.0f);    /* shorter arc */
+    /* Angle between a and b on the 4-sphere, accurate when they nearly agree
+     * (acos of the dot product is not). */
+    float th = 2.0f * atan2f(vsr_quat_norm(vsr_quat_sub(a, b)), vsr_quat_norm(vsr_quat_add(a, b)));
+    float wa, wb;
+    if (th < SLERP_SERIES_MAX) {
+        /* sin(k th)/sin(th) = k (1 + (1 - k^2) th^2 / 6 + O(th^4)) */
+        float s = 1.0f - t, th2 = th * th * (1.0f / 6.0f);
+        wa = s * (1.0f + (1.0f - s * s) * th2);
+        wb = t * (1.0f + (1.0f - t * t) * th2);
+    } else {
+        float r = 1.0f / sinf(th);
+        wa = sinf((1.0f - t) * th) * r;
+        wb = sinf(t * th) * r;
+    }
+    return vsr_quat_normalize(vsr_quat_add(vsr_quat_scale(a, wa), vsr_quat_scale(b, wb)));
+}
+
+vsr_quat vsr_quat_nlerp(vsr_quat a, vsr_quat b, float t)
+{
+    if (vsr_quat_dot(a, b) < 0.0f) b = vsr_quat_scale(b, -1.0f);
+    vsr_quat q = vsr_quat_add(vsr_quat_scale(a, 1.0f - t), vsr_quat_scale(b, t));
+    float n = vsr_quat_norm(q);
+    if (!(n > 0.0f) || !isfinite(n)) return vsr_quat_normalize(a);
+    return vsr_quat_scale(q, 1.0f / n);
+}
+
+vsr_quat vsr_quat_interp_seed(vsr_quat u10, vsr_quat u20, float phi)
+{
+    vsr_quat u21 = vsr_quat_mul(vsr_quat_conj(u10), u20);   /* U20 = U10 U21 */
+    vsr_vec3 v = vsr_quat_ve(u21);
+    float nv = vsr_vec3_norm(v);
+    if (!(nv > 0.0f) || !isfinite(nv) || !isfinite(phi)) return u10;
+    float f = sinf(phi) / nv;                               /* u21_hat sin(phi) */
+    return vsr_quat_mul(u10, vsr_quat_make(cosf(phi), f * v.x, f * v.y, f * v.z));
+}

@@ -1,0 +1,108 @@
+/* Quaternion algebra: the external copies of the inline routines in quat.h,
+ * their scaled slow paths, and the few out-of-line predicates (seed 2, 3). */
+#include <float.h>
+#include "versor/quat.h"
+#include "versor/vec3.h"
+
+extern inline vsr_quat vsr_quat_make(float w, float x, float y, float z);
+extern inline vsr_quat vsr_quat_identity(void);
+extern inline vsr_quat vsr_quat_add(vsr_quat p, vsr_quat q);
+extern inline vsr_quat vsr_quat_sub(vsr_quat p, vsr_quat q);
+extern inline vsr_quat vsr_quat_scale(vsr_quat q, float s);
+extern inline vsr_quat vsr_quat_mul(vsr_quat p, vsr_quat q);
+extern inline vsr_quat vsr_quat_conj(vsr_quat q);
+extern inline float    vsr_quat_dot(vsr_quat p, vsr_quat q);
+extern inline bool     vsr_quat_is_finite(vsr_quat q);
+extern inline float    vsr_quat_norm(vsr_quat q);
+extern inline vsr_quat vsr_quat_normalize(vsr_quat q);
+extern inline vsr_quat vsr_quat_inv(vsr_quat q);
+extern inline vsr_quat vsr_quat_ldiv(vsr_quat q, vsr_quat p);
+extern inline vsr_quat vsr_quat_rdiv(vsr_quat p, vsr_quat q);
+extern inline float    vsr_quat_re(vsr_quat q);
+extern inline vsr_vec3 vsr_quat_ve(vsr_quat q);
+extern inline vsr_quat vsr_quat_from_vec3(vsr_vec3 v);
+extern inline vsr_quat vsr_quat_deriv(vsr_quat u, vsr_vec3 omega_b);
+
+/* Largest |component|; NaN components are ignored here (callers check finiteness). */
+static float max_abs4(vsr_quat q)
+{
+    float m = fabsf(q.w);
+    if (fabsf(q.x) > m) m = fabsf(q.x);
+    if (fabsf(q.y) > m) m = fabsf(q.y);
+    if (fabsf(q.z) > m) m = fabsf(q.z);
+    return m;
+}
+
+/* Scale q by a power of two (exact) so that its largest component is in [0.5, 1). */
+static vsr_quat scale_to_unit_range(vsr_quat q, int *e)
+{
+    (void)frexpf(max_abs4(q), e);
+    return vsr_quat_make(ldexpf(q.w, -*e), ldexpf(q.x, -*e), ldexpf(q.y, -*e), ldexpf(q.z, -*e));
+}
+
+float vsr_quat_norm_scaled(vsr_quat q)
+{
+    if (!vsr_quat_is_finite(q)) {
+        if (isnan(q.w) || isnan(q.x) || isnan(q.y) || isnan(q.z)) return q.w + q.x + q.y + q.z;
+        return INFINITY;
+    }
+    if (!(max_abs4(q) > 0.0f)) return 0.0f;
+    int e;
+    vsr_quat s = scale_to_unit_range(q, &e);
+    return ldexpf(sqrtf(vsr_quat_dot(s, s)), e);
+}
+
+vsr_quat vsr_quat_normalize_scaled(vsr_quat q)
+{
+    if (!vsr_quat_is_finite(q) || !(max_abs4(q) > 0.0f)) return vsr_quat_identity();
+    int e;
+    vsr_quat s = scale_to_unit_range(q, &e);
+    return vsr_quat_scale(s, 1.0f / sqrtf(vsr_quat_dot(s, s)));
+}
+
+vsr_quat vsr_quat_inv_scaled(vsr_quat q)
+{
+    if (!vsr_quat_is_finite(q) || !(max_abs4(q) > 0.0f)) return vsr_quat_make(0.0f, 0.0f, 0.0f, 0.0f);
+    int e;
+    vsr_quat s = scale_to_unit_range(q, &e);
+    /* q^-1 = conj(s) 2^-e / |s|^2; the result may underflow/overflow only
+     * where the true inverse is outside float range. */
+    vsr_quat r = vsr_quat_scale(vsr_quat_conj(s), 1.0f / vsr_quat_dot(s, s));
+    return vsr_quat_make(ldexpf(r.w, -e), ldexpf(r.x, -e), ldexpf(r.y, -e), ldexpf(r.z, -e));
+}
+
+bool vsr_quat_parallel(vsr_quat p, vsr_quat q, float tol)
+{
+    vsr_vec3 pv = vsr_quat_ve(p), qv = vsr_quat_ve(q);
+    float np = vsr_vec3_norm(pv), nq = vsr_vec3_norm(qv);
+    if (!(np > 0.0f) || !(nq > 0.0f)) return vsr_vec3_is_finite(pv) && vsr_vec3_is_finite(qv);
+    /* (S - conj S)/2 = p_v x q_v for S = p_v q_v (seed 3.2.3); compare unit vectors. */
+    vsr_vec3 c = vsr_vec3_cross(vsr_vec3_scale(pv, 1.0f / np), vsr_vec3_scale(qv, 1.0f / nq));
+    return vsr_vec3_norm(c) <= tol;
+}
+
+bool vsr_quat_perpendicular(vsr_quat p, vsr_quat q, float tol)
+{
+    vsr_vec3 pv = vsr_quat_ve(p), qv = vsr_quat_ve(q);
+    float np = vsr_vec3_norm(pv), nq = vsr_vec3_norm(qv);
+    if (!(np > 0.0f) || !(nq > 0.0f)) return vsr_vec3_is_finite(pv) && vsr_vec3_is_finite(qv);
+    /* (S + conj S)/2 = -p_v . q_v (seed 3.2.3). */
+    float d = vsr_vec3_dot(vsr_vec3_scale(pv, 1.0f / np), vsr_vec3_scale(qv, 1.0f / nq));
+    return fabsf(d) <= tol;
+}
+
+float vsr_quat_angle(vsr_quat u)
+{
+    if (!vsr_quat_is_finite(u)) return 3.14159265358979f;
+    /* atan2 of the vector-part norm and |w|: accurate at 0 and at pi, where
+     * acos(w) loses half the digits; the scale of u cancels. */
+    int e;
+    vsr_quat s = u;
+    if (max_abs4(u) > 0.0f) s = scale_to_unit_range(u, &e);
+    return 2.0f * atan2f(vsr_vec3_norm(vsr_quat_ve(s)), fabsf(s.w));
+}
+
+float vsr_quat_angle_between(vsr_quat a, vsr_quat b)
+{
+    return vsr_quat_angle(vsr_quat_mul(vsr_quat_conj(a), b));
+}

@@ -1,0 +1,25 @@
+/* Three-vector helpers: external copies of vec3.h and the scaled norm. */
+#include "versor/vec3.h"
+
+extern inline vsr_vec3 vsr_vec3_make(float x, float y, float z);
+extern inline vsr_vec3 vsr_vec3_add(vsr_vec3 a, vsr_vec3 b);
+extern inline vsr_vec3 vsr_vec3_sub(vsr_vec3 a, vsr_vec3 b);
+extern inline vsr_vec3 vsr_vec3_scale(vsr_vec3 a, float s);
+extern inline float    vsr_vec3_dot(vsr_vec3 a, vsr_vec3 b);
+extern inline vsr_vec3 vsr_vec3_cross(vsr_vec3 a, vsr_vec3 b);
+extern inline float    vsr_vec3_norm(vsr_vec3 v);
+extern inline bool     vsr_vec3_is_finite(vsr_vec3 v);
+
+float vsr_vec3_norm_scaled(vsr_vec3 v)
+{
+    if (isnan(v.x) || isnan(v.y) || isnan(v.z)) return v.x + v.y + v.z;
+    if (isinf(v.x) || isinf(v.y) || isinf(v.z)) return INFINITY;
+    float m = fabsf(v.x);
+    if (fabsf(v.y) > m) m = fabsf(v.y);
+    if (fabsf(v.z) > m) m = fabsf(v.z);
+    if (!(m > 0.0f)) return 0.0f;
+    int e;
+    (void)frexpf(m, &e);   /* exact power-of-two rescale: |scaled| in [0.5, 1) */
+    vsr_vec3 s = vsr_vec3_make(ldexpf(v.x, -e), ldexpf(v.y, -e), ldexpf(v.z, -e));
+    return ldexpf(sqrtf(vsr_vec3_dot(s, s)), e);
+}
