@@ -1,0 +1,52 @@
+# Cross builds of the library: every src/*.c with the library's strict flags
+# at -Os for five microcontroller targets, then a size / stack / symbol report
+# (tools/firmware/cross-report.sh) printed and written to build/cross/report.md.
+# Fails when any object references double-precision code, the heap or stdio.
+
+CROSS         := $(BUILD)/cross
+CROSS_TARGETS := m0plus m4f m7 m33 rv32imf
+CROSS_PKGS    := gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi \
+                 gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf gawk
+CROSS_REPORT  := tools/firmware/cross-report.sh
+
+CROSS_CC_m0plus  := arm-none-eabi-gcc -mcpu=cortex-m0plus -mthumb
+CROSS_CC_m4f     := arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+CROSS_CC_m7      := arm-none-eabi-gcc -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
+CROSS_CC_m33     := arm-none-eabi-gcc -mcpu=cortex-m33 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
+CROSS_CC_rv32imf := riscv64-unknown-elf-gcc --specs=picolibc.specs -march=rv32imf_zicsr -mabi=ilp32f
+CROSS_BIN_m0plus  := arm-none-eabi-
+CROSS_BIN_m4f     := arm-none-eabi-
+CROSS_BIN_m7      := arm-none-eabi-
+CROSS_BIN_m33     := arm-none-eabi-
+CROSS_BIN_rv32imf := riscv64-unknown-elf-
+
+CROSS_FLAGS := $(LIB_FLAGS) -Os -fstack-usage -fcallgraph-info=su
+
+# One object directory per target; the .su/.ci files land next to the objects.
+define CROSS_RULES
+CROSS_OBJS_$(1) := $$(patsubst src/%.c,$(CROSS)/$(1)/%.o,$$(LIB_SRCS))
+$(CROSS)/$(1)/%.o: src/%.c $$(wildcard include/versor/*.h) | cross-deps
+	@mkdir -p $$(@D)
+	$$(CROSS_CC_$(1)) $$(CROSS_FLAGS) $$(CPPFLAGS) -c $$< -o $$@
+$(CROSS)/$(1)/report.tsv: $$(CROSS_OBJS_$(1)) $(CROSS_REPORT)
+	@printf 'meta\t$(1)\t%s\n' "$$(CROSS_CC_$(1))" > $$@.tmp
+	@$(CROSS_REPORT) scan $(1) $$(CROSS_BIN_$(1)) $$(CROSS_OBJS_$(1)) >> $$@.tmp || \
+	  { cat $$@.tmp | grep '^bad' >&2; echo "cross: $(1): forbidden references (see above)" >&2; \
+	    mv $$@.tmp $$@.failed; exit 1; }
+	@mv $$@.tmp $$@
+endef
+$(foreach t,$(CROSS_TARGETS),$(eval $(call CROSS_RULES,$(t))))
+
+.PHONY: cross cross-deps test-cross
+cross-deps:
+	@$(APT) $(CROSS_PKGS)
+
+cross: $(foreach t,$(CROSS_TARGETS),$(CROSS)/$(t)/report.tsv)
+	@$(CROSS_REPORT) table $^ > $(CROSS)/report.md
+	@cat $(CROSS)/report.md
+	@echo "cross: wrote $(CROSS)/report.md"
+
+# The checks are part of `make cross` (it fails on a forbidden reference).
+test-cross: cross
+
+TEST_TARGETS += test-cross

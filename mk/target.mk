@@ -1,0 +1,62 @@
+# The unit tests on an emulated Cortex-M4F: the same tests/test_*.c, vt.c,
+# main.c and suites.def as the host (mk/test.mk), the library at -O2 with its
+# own flags, linked with newlib-nano and the start-up code in tests/target/,
+# run under QEMU's mps2-an386 with semihosting. QEMU's exit status is the
+# runner's (0 only when every check passed; 3 on a fault; 124 on timeout).
+
+ARM_CC       := arm-none-eabi-gcc
+ARM_PKGS     := gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi
+M4F_ARCH     := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+QEMU_M4F     := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+                -semihosting-config enable=on,target=native
+QEMU_TIMEOUT ?= 900
+
+TGT          := $(BUILD)/target
+TGT_LIB_OBJS := $(patsubst src/%.c,$(TGT)/lib/%.o,$(LIB_SRCS))
+TGT_LIB      := $(TGT)/libversor.a
+TGT_SUPPORT  := tests/target/startup.c tests/target/syscalls.c
+# The runner's sources, as mk/test.mk's UNIT_MAIN (every tests/*.c: suites,
+# vt.c, main.c and support files; this file is read before mk/test.mk).
+TGT_UNIT_SRCS := $(sort $(wildcard tests/*.c))
+TGT_UNIT_OBJS := $(patsubst tests/%.c,$(TGT)/tests/%.o,$(TGT_UNIT_SRCS) $(TGT_SUPPORT))
+TGT_UNIT     := $(TGT)/unit.elf
+# Library objects get one section per function so the link drops what the
+# tests never call; printf needs -u _printf_float for %g in newlib-nano.
+TGT_SECTIONS := -ffunction-sections -fdata-sections
+TGT_LDFLAGS  := $(M4F_ARCH) -nostartfiles --specs=nano.specs -u _printf_float \
+                -T tests/target/mps2-an386.ld -Wl,--gc-sections
+
+.PHONY: arm-deps qemu-deps test-target
+arm-deps:
+	@$(APT) $(ARM_PKGS)
+qemu-deps:
+	@$(APT) qemu-system-arm
+
+$(TGT)/lib/%.o: src/%.c $(wildcard include/versor/*.h) | arm-deps
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_ARCH) $(LIB_FLAGS) $(OPT) -g $(TGT_SECTIONS) $(CPPFLAGS) -c $< -o $@
+
+$(TGT_LIB): $(TGT_LIB_OBJS) | arm-deps
+	@rm -f $@
+	arm-none-eabi-ar rcs $@ $^
+
+$(TGT)/tests/%.o: tests/%.c $(BUILD)/tests/suites.def $(wildcard tests/*.h tests/target/*.h include/versor/*.h) | arm-deps
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_ARCH) $(TEST_CFLAGS) $(OPT) $(TGT_SECTIONS) -c $< -o $@
+
+$(TGT_UNIT): $(TGT_UNIT_OBJS) $(TGT_LIB) tests/target/mps2-an386.ld
+	$(ARM_CC) $(TGT_LDFLAGS) -Wl,-Map,$(TGT)/unit.map -o $@ $(TGT_UNIT_OBJS) $(TGT_LIB) -lm
+
+# Prints the run as it goes, then the time and the exit status, and repeats
+# the runner's summary so that the output still ends with "N passed, N failed".
+test-target: $(TGT_UNIT) | qemu-deps
+	@echo "target: $(TGT_UNIT) on qemu-system-arm -M mps2-an386 (Cortex-M4F)"
+	@start=$$(date +%s.%N); \
+	timeout $(QEMU_TIMEOUT) $(QEMU_M4F) -kernel $(TGT_UNIT) | tee $(TGT)/unit.log; \
+	status=$${PIPESTATUS[0]}; \
+	awk -v s=$$status -v a=$$start -v b=$$(date +%s.%N) \
+	  'BEGIN { printf "target: QEMU ran %.1f s, exit status %d%s\n", b - a, s, s == 124 ? " (timeout)" : "" }'; \
+	tail -n 1 $(TGT)/unit.log; \
+	exit $$status
+
+TEST_TARGETS += test-target
