@@ -15,7 +15,9 @@ $(BUILD)/tests/suites.def: $(UNIT_SRCS) mk/test.mk
 	@printf '%s\n' $(foreach s,$(UNIT_SUITES),'VT_SUITE($(s))') > $@.tmp
 	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@
 
-UNIT_MAIN := $(UNIT_SRCS) tests/vt.c tests/main.c
+# Support files: every tests/*.c that is not a suite (vt.c, main.c, ref.c, ...).
+UNIT_SUPPORT := $(filter-out $(UNIT_SRCS),$(sort $(wildcard tests/*.c)))
+UNIT_MAIN := $(UNIT_SRCS) $(UNIT_SUPPORT)
 UNIT_DEPS := $(UNIT_MAIN) $(wildcard tests/*.h include/versor/*.h) $(BUILD)/tests/suites.def
 
 # The optimised run links build/libversor.a (the library's own flags); the

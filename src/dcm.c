@@ -1,6 +1,9 @@
 /* Direction cosine matrix <-> quaternion. M v_b = v_a for u = q_ab. */
 #include "versor/rotation.h"
 
+/* Enough for a defect (|M^T M - I|) of 0.1 to converge to float precision. */
+#define FROM_MAT3_MAX_STEPS 8
+
 vsr_mat3 vsr_quat_to_mat3(vsr_quat u)
 {
     /* Homogeneous form: exactly |u|^2 times a rotation, like vsr_quat_rotate,
@@ -37,19 +40,25 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
         float r = sqrtf(1.0f - m00 - m11 + m22), k = 0.5f / r;
         q = vsr_quat_make((m10 - m01) * k, (m02 + m20) * k, (m12 + m21) * k, 0.5f * r);
     }
-    /* One power step with Bar-Itzhack's K (eigenvalues 3, -1, -1, -1 for an
-     * orthogonal M) shifted by +1: q <- (K + I) q. It leaves the exact
-     * quaternion of an orthogonal M in place and pulls the estimate for a
-     * non-orthogonal M to the nearest rotation (error ~ defect^2). */
+    /* Power steps with Bar-Itzhack's K (eigenvalues 3, -1, -1, -1 for an
+     * orthogonal M) shifted by +1: q <- (K + I) q. The exact quaternion of an
+     * orthogonal M is a fixed point, so one step suffices there; for a
+     * non-orthogonal M each step shrinks the distance to the nearest rotation
+     * (Frobenius) by about the defect, so repeat while q still moves. */
     float a = m21 - m12, b = m02 - m20, c = m10 - m01;
     float d = m01 + m10, e = m02 + m20, f = m12 + m21;
-    vsr_quat p = vsr_quat_make(
-        (1.0f + tr) * q.w + a * q.x + b * q.y + c * q.z,
-        a * q.w + (1.0f + m00 - m11 - m22) * q.x + d * q.y + e * q.z,
-        b * q.w + d * q.x + (1.0f - m00 + m11 - m22) * q.y + f * q.z,
-        c * q.w + e * q.x + f * q.y + (1.0f - m00 - m11 + m22) * q.z);
-    p = vsr_quat_normalize(p);               /* zero or non-finite M -> identity */
-    return p.w < 0.0f ? vsr_quat_scale(p, -1.0f) : p;
+    float kw = 1.0f + tr, kx = 1.0f + m00 - m11 - m22, ky = 1.0f - m00 + m11 - m22, kz = 1.0f - m00 - m11 + m22;
+    for (int it = 0; it < FROM_MAT3_MAX_STEPS; it++) {
+        vsr_quat p = vsr_quat_make(kw * q.w + a * q.x + b * q.y + c * q.z,
+                                   a * q.w + kx * q.x + d * q.y + e * q.z,
+                                   b * q.w + d * q.x + ky * q.y + f * q.z,
+                                   c * q.w + e * q.x + f * q.y + kz * q.z);
+        p = vsr_quat_normalize(p);           /* zero or non-finite M -> identity */
+        float moved = fabsf(p.w - q.w) + fabsf(p.x - q.x) + fabsf(p.y - q.y) + fabsf(p.z - q.z);
+        q = p;
+        if (!(moved > 4e-7f)) break;
+    }
+    return q.w < 0.0f ? vsr_quat_scale(q, -1.0f) : q;
 }
 
 vsr_vec3 vsr_mat3_mul_vec3(vsr_mat3 m, vsr_vec3 v)

@@ -1,18 +1,45 @@
 /* The shortest rotation between two directions. */
 #include "versor/rotation.h"
 
+/* a b - c d to about one ulp of the result (Kahan: the rounding error of
+ * c d is recovered with an FMA), so that f x t stays accurate when f and t
+ * are nearly (anti)parallel and the cross product cancels. */
+static float diff_of_products(float a, float b, float c, float d)
+{
+    float cd = c * d;
+    float err = fmaf(-c, d, cd);
+    return fmaf(a, b, -cd) + err;
+}
+
+/* v scaled by an exact power of two so that its largest component is in [0.5, 1). */
+static vsr_vec3 scale_exact(vsr_vec3 v)
+{
+    float m = fabsf(v.x);
+    if (fabsf(v.y) > m) m = fabsf(v.y);
+    if (fabsf(v.z) > m) m = fabsf(v.z);
+    int e;
+    (void)frexpf(m, &e);
+    return vsr_vec3_make(ldexpf(v.x, -e), ldexpf(v.y, -e), ldexpf(v.z, -e));
+}
+
 vsr_quat vsr_quat_from_two_vectors(vsr_vec3 from, vsr_vec3 to)
 {
-    float nf = vsr_vec3_norm(from), nt = vsr_vec3_norm(to);
-    if (!vsr_vec3_is_finite(from) || !vsr_vec3_is_finite(to) || !(nf > 0.0f) || !(nt > 0.0f))
+    if (!vsr_vec3_is_finite(from) || !vsr_vec3_is_finite(to) ||
+        !(vsr_vec3_norm(from) > 0.0f) || !(vsr_vec3_norm(to) > 0.0f))
         return vsr_quat_identity();
-    vsr_vec3 f = vsr_vec3_scale(from, 1.0f / nf), t = vsr_vec3_scale(to, 1.0f / nt);
+    /* Work on the inputs as given (only exactly rescaled): normalising them
+     * first would turn each direction by ~eps, which near antiparallel turns
+     * the axis by eps / angle. */
+    vsr_vec3 f = scale_exact(from), t = scale_exact(to);
+    float nn = vsr_vec3_norm(f) * vsr_vec3_norm(t);
     float c = vsr_vec3_dot(f, t);
-    vsr_vec3 v = vsr_vec3_cross(f, t);
-    /* q ~ (1 + c, f x t). For obtuse angles 1 + c cancels; use the identity
-     * 1 + c = |f x t|^2 / (1 - c) instead. */
+    vsr_vec3 v = vsr_vec3_make(diff_of_products(f.y, t.z, f.z, t.y),
+                               diff_of_products(f.z, t.x, f.x, t.z),
+                               diff_of_products(f.x, t.y, f.y, t.x));
+    /* q ~ (|f||t| + f.t, f x t). For obtuse angles the sum cancels; use
+     * |f||t| + c = |f x t|^2 / (|f||t| - c) instead. */
     float vv = vsr_vec3_dot(v, v);
-    float w = c >= 0.0f ? 1.0f + c : vv / (1.0f - c);
+    float w = c >= 0.0f ? nn + c : vv / (nn - c);
     if (vv + w * w < 1e-30f) {
         /* Antiparallel: rotate by pi about an axis perpendicular to f, built
          * from the basis axis least aligned with f. */

@@ -40,9 +40,10 @@ vsr_quat vsr_quat_from_axis_angle(vsr_vec3 axis, float angle);
 vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
 
 /* The quaternion of M (w >= 0). Shepperd's method picks the best-conditioned
- * pivot (exact near pi about any axis); one shifted power step on
- * Bar-Itzhack's K matrix then makes it the nearest rotation (Frobenius) for a
- * non-orthogonal M. Unit norm always; non-finite or zero M -> identity. */
+ * pivot (exact near pi about any axis); shifted power steps on Bar-Itzhack's
+ * K matrix then make it the nearest rotation (Frobenius) for a non-orthogonal
+ * M (one step for an orthogonal M, a few for a defect of 1e-2). Unit norm
+ * always; non-finite or zero M -> identity. */
 vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
 
 /* q = Rz(yaw) Ry(pitch) Rx(roll): body b from NED n, q_nb. w >= 0. */

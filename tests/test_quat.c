@@ -1,0 +1,259 @@
+/* Quaternion algebra: conventions (Hamilton basis, Appendix A properties),
+ * error bounds against the double reference, and the corners. */
+#include "vt.h"
+#include "ref.h"
+
+#define N_RANDOM 10000
+
+static vsr_quat Q(float w, float x, float y, float z) { return vsr_quat_make(w, x, y, z); }
+
+static bool quat_eq(vsr_quat a, vsr_quat b, float tol)
+{
+    return fabsf(a.w - b.w) <= tol && fabsf(a.x - b.x) <= tol && fabsf(a.y - b.y) <= tol && fabsf(a.z - b.z) <= tol;
+}
+
+static bool is_identity(vsr_quat q) { return quat_eq(q, vsr_quat_identity(), 0.0f); }
+
+/* Seed 2: i^2 = j^2 = k^2 = -1, ij = k, ji = -k, jk = i, kj = -i, ki = j, ik = -j. */
+static void test_hamilton_basis(void)
+{
+    vsr_quat one = Q(1, 0, 0, 0), i = Q(0, 1, 0, 0), j = Q(0, 0, 1, 0), k = Q(0, 0, 0, 1);
+    vsr_quat m1 = Q(-1, 0, 0, 0);
+    VT_CHECK(quat_eq(vsr_quat_mul(i, i), m1, 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(j, j), m1, 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(k, k), m1, 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(i, j), k, 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(j, i), vsr_quat_scale(k, -1), 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(j, k), i, 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(k, j), vsr_quat_scale(i, -1), 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(k, i), j, 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(i, k), vsr_quat_scale(j, -1), 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(one, k), k, 0) && quat_eq(vsr_quat_mul(k, one), k, 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(vsr_quat_mul(i, j), k), m1, 0));   /* ijk = -1 */
+}
+
+/* Appendix A.2, each property on random quaternions, to float rounding. */
+static void test_appendix_a_properties(void)
+{
+    vt_rng r = vt_rng_make(11);
+    double worst = 0;
+    for (int n = 0; n < 1000; n++) {
+        vsr_quat p = draw_quat(&r, 2), q = draw_quat(&r, 2), s = draw_quat(&r, 2);
+        float a = (float)vt_rng_uniform(&r, -3, 3);
+        double scale = 8.0 * (double)(vsr_quat_norm(p) * vsr_quat_norm(q) * vsr_quat_norm(s) + 1.0f);
+        double e[12];
+        e[0] = rq_dist_sign(vsr_quat_add(p, vsr_quat_add(q, s)), rq_of(vsr_quat_add(vsr_quat_add(p, q), s)));
+        e[1] = rq_dist_sign(vsr_quat_add(p, q), rq_of(vsr_quat_add(q, p)));
+        e[2] = rq_dist_sign(vsr_quat_mul(p, vsr_quat_mul(q, s)), rq_of(vsr_quat_mul(vsr_quat_mul(p, q), s)));
+        e[3] = rq_dist_sign(vsr_quat_scale(q, a), rq_of(vsr_quat_mul(Q(a, 0, 0, 0), q)));
+        e[4] = rq_dist_sign(vsr_quat_mul(p, vsr_quat_add(q, s)), rq_of(vsr_quat_add(vsr_quat_mul(p, q), vsr_quat_mul(p, s))));
+        e[5] = rq_dist_sign(vsr_quat_mul(vsr_quat_add(p, q), s), rq_of(vsr_quat_add(vsr_quat_mul(p, s), vsr_quat_mul(q, s))));
+        e[6] = fabs((double)vsr_quat_norm(q) - sqrt((double)vsr_quat_mul(q, vsr_quat_conj(q)).w));
+        e[7] = rq_dist_sign(vsr_quat_conj(vsr_quat_mul(p, q)), rq_of(vsr_quat_mul(vsr_quat_conj(q), vsr_quat_conj(p))));
+        /* re and ve as (q +- conj q)/2 */
+        vsr_quat sum = vsr_quat_scale(vsr_quat_add(q, vsr_quat_conj(q)), 0.5f);
+        vsr_quat dif = vsr_quat_scale(vsr_quat_sub(q, vsr_quat_conj(q)), 0.5f);
+        e[8] = fabs((double)(sum.w - vsr_quat_re(q))) + fabs((double)sum.x) + fabs((double)sum.y) + fabs((double)sum.z);
+        vsr_vec3 ve = vsr_quat_ve(q);
+        e[9] = fabs((double)dif.w) + fabs((double)(dif.x - ve.x)) + fabs((double)(dif.y - ve.y)) + fabs((double)(dif.z - ve.z));
+        /* quotients: q (q^-1 p) = p and (p q^-1) q = p */
+        e[10] = rq_dist_sign(vsr_quat_mul(q, vsr_quat_ldiv(q, p)), rq_of(p)) / (double)vsr_quat_norm(p);
+        e[11] = rq_dist_sign(vsr_quat_mul(vsr_quat_rdiv(p, q), q), rq_of(p)) / (double)vsr_quat_norm(p);
+        for (int t = 0; t < 10; t++) if (e[t] / (scale * EPS) > worst) worst = e[t] / (scale * EPS);
+        if (e[10] / EPS > worst) worst = e[10] / EPS;
+        if (e[11] / EPS > worst) worst = e[11] / EPS;
+    }
+    vt_measure("appendix_a_worst", worst, "eps(scaled)");
+    VT_LE(worst, 16);
+    /* PQ != QP in general */
+    VT_CHECK(!quat_eq(vsr_quat_mul(Q(0, 1, 0, 0), Q(0, 0, 1, 0)), vsr_quat_mul(Q(0, 0, 1, 0), Q(0, 1, 0, 0)), 0.5f));
+    /* vector-quaternion product: -p.q + p x q (seed 3.2.3) */
+    vsr_vec3 a = vsr_vec3_make(1, 2, 3), b = vsr_vec3_make(-2, 0.5f, 4);
+    vsr_quat ab = vsr_quat_mul(vsr_quat_from_vec3(a), vsr_quat_from_vec3(b));
+    vsr_vec3 c = vsr_vec3_cross(a, b);
+    VT_CHECK(quat_eq(ab, Q(-vsr_vec3_dot(a, b), c.x, c.y, c.z), 1e-6f));
+    /* unit quaternion: U^-1 = conj U */
+    vsr_quat u = vsr_quat_normalize(Q(1, 2, 3, 4));
+    VT_CHECK(quat_eq(vsr_quat_inv(u), vsr_quat_conj(u), 2e-7f));
+}
+
+static void test_product_bound(void)
+{
+    vt_rng r = vt_rng_make(1);
+    double worst = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        double s = pow(10.0, vt_rng_uniform(&r, -3, 3));
+        vsr_quat p = draw_quat(&r, s), q = draw_quat(&r, 1.0 / s);
+        rq ref = rq_mul(rq_of(p), rq_of(q));
+        double e = rq_dist_sign(vsr_quat_mul(p, q), ref) / (rq_norm(rq_of(p)) * rq_norm(rq_of(q)));
+        if (e / EPS > worst) worst = e / EPS;
+    }
+    vt_measure("mul_err", worst, "eps rel |p||q|");
+    VT_LE(worst, 4);
+}
+
+static void test_norm_normalize_bounds(void)
+{
+    vt_rng r = vt_rng_make(2);
+    double wn = 0, wu = 0, wd = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        double s = pow(10.0, vt_rng_uniform(&r, -30, 30));   /* 1e+-30: the scaled path too */
+        vsr_quat q = draw_quat(&r, s);
+        double ref = rq_norm(rq_of(q));
+        double en = fabs((double)vsr_quat_norm(q) - ref) / ref;
+        vsr_quat u = vsr_quat_normalize(q);
+        double eu = fabs(rq_norm(rq_of(u)) - 1.0);
+        double ed = rq_dist_sign(u, rq_scale(rq_of(q), 1.0 / ref));
+        if (en / EPS > wn) wn = en / EPS;
+        if (eu / EPS > wu) wu = eu / EPS;
+        if (ed / EPS > wd) wd = ed / EPS;
+    }
+    vt_measure("norm_err", wn, "eps rel");
+    vt_measure("normalize_unit_err", wu, "eps");
+    vt_measure("normalize_dir_err", wd, "eps");
+    VT_LE(wn, 2);
+    VT_LE(wu, 2);
+    VT_LE(wd, 4);
+}
+
+static void test_inverse_and_quotients(void)
+{
+    vt_rng r = vt_rng_make(3);
+    double wi = 0, wl = 0, wr = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        double s = pow(10.0, vt_rng_uniform(&r, -30, 30));
+        vsr_quat q = draw_quat(&r, s), p = draw_quat(&r, 1);
+        rq rqq = rq_of(q), rp = rq_of(p);
+        double n2 = rq_norm(rqq) * rq_norm(rqq);
+        rq rinv = rq_scale(rq_conj(rqq), 1.0 / n2);
+        double ei = rq_dist_sign(vsr_quat_inv(q), rinv) / rq_norm(rinv);
+        rq rl = rq_mul(rinv, rp), rr = rq_mul(rp, rinv);   /* q^-1 p, p q^-1 */
+        double el = rq_dist_sign(vsr_quat_ldiv(q, p), rl) / (rq_norm(rinv) * rq_norm(rp));
+        double er = rq_dist_sign(vsr_quat_rdiv(p, q), rr) / (rq_norm(rinv) * rq_norm(rp));
+        if (ei / EPS > wi) wi = ei / EPS;
+        if (el / EPS > wl) wl = el / EPS;
+        if (er / EPS > wr) wr = er / EPS;
+    }
+    vt_measure("inv_err", wi, "eps rel");
+    vt_measure("ldiv_err", wl, "eps rel");
+    vt_measure("rdiv_err", wr, "eps rel");
+    VT_LE(wi, 4);
+    VT_LE(wl, 8);
+    VT_LE(wr, 8);
+    /* the quotients solve q X = p and X q = p, and differ in general (seed 3.1.1) */
+    vsr_quat q = Q(1, 2, -1, 0.5f), p = Q(-0.3f, 0.2f, 4, 1);
+    VT_CHECK(quat_eq(vsr_quat_mul(q, vsr_quat_ldiv(q, p)), p, 1e-5f));
+    VT_CHECK(quat_eq(vsr_quat_mul(vsr_quat_rdiv(p, q), q), p, 1e-5f));
+    VT_CHECK(!quat_eq(vsr_quat_ldiv(q, p), vsr_quat_rdiv(p, q), 1e-2f));
+}
+
+static void test_corners(void)
+{
+    vsr_quat zero = Q(0, 0, 0, 0);
+    float nan = NAN, inf = INFINITY;
+    /* zero and non-finite normalise to identity, never NaN; detectable */
+    VT_CHECK(is_identity(vsr_quat_normalize(zero)));
+    VT_CHECK(vsr_quat_norm(zero) <= 0.0f);
+    VT_CHECK(is_identity(vsr_quat_normalize(Q(nan, 0, 0, 0))));
+    VT_CHECK(is_identity(vsr_quat_normalize(Q(1, inf, 0, 0))));
+    VT_CHECK(is_identity(vsr_quat_normalize(Q(-inf, inf, nan, 1))));
+    VT_CHECK(!vsr_quat_is_finite(Q(1, 0, nan, 0)) && !vsr_quat_is_finite(Q(1, 0, 0, -inf)));
+    VT_CHECK(vsr_quat_is_finite(Q(1, 0, 0, FLT_MAX)));
+    VT_CHECK(isnan(vsr_quat_norm(Q(nan, 1, 0, 0))));
+    VT_CHECK(isinf(vsr_quat_norm(Q(inf, 1, 0, 0))));
+    /* inverse of zero / non-finite is the zero quaternion */
+    VT_CHECK(quat_eq(vsr_quat_inv(zero), zero, 0));
+    VT_CHECK(quat_eq(vsr_quat_inv(Q(nan, 1, 1, 1)), zero, 0));
+    VT_CHECK(quat_eq(vsr_quat_ldiv(zero, Q(1, 2, 3, 4)), zero, 0));
+    VT_CHECK(quat_eq(vsr_quat_rdiv(Q(1, 2, 3, 4), zero), zero, 0));
+    /* 1e+-30 magnitudes: no overflow or underflow in norm, normalise, inverse */
+    vsr_quat big = Q(1e30f, -2e30f, 3e30f, 0.5e30f), tiny = Q(1e-30f, -2e-30f, 3e-30f, 0.5e-30f);
+    double nb = rq_norm(rq_of(big)), nt = rq_norm(rq_of(tiny));
+    VT_NEAR(vsr_quat_norm(big) / nb, 1.0, 2 * EPS);
+    VT_NEAR(vsr_quat_norm(tiny) / nt, 1.0, 2 * EPS);
+    VT_NEAR(rq_norm(rq_of(vsr_quat_normalize(big))), 1.0, 2 * EPS);
+    VT_NEAR(rq_norm(rq_of(vsr_quat_normalize(tiny))), 1.0, 2 * EPS);
+    VT_NEAR(rq_norm(rq_of(vsr_quat_inv(big))) * nb, 1.0, 4 * EPS);
+    VT_NEAR(rq_norm(rq_of(vsr_quat_inv(tiny))) * nt, 1.0, 4 * EPS);
+    vsr_quat sub = Q(1e-40f, 0, 0, 0);   /* subnormal */
+    VT_CHECK(is_identity(vsr_quat_normalize(sub)));
+    VT_NEAR(vsr_quat_norm(sub) / 1e-40, 1.0, 1e-3);
+    /* w = -0: sign of zero never matters */
+    vsr_quat mz = Q(-0.0f, 0, 0, 0);
+    VT_CHECK(is_identity(vsr_quat_normalize(mz)));
+    vsr_quat pi_x = Q(-0.0f, 1, 0, 0);
+    VT_NEAR(vsr_quat_angle(pi_x), 3.14159265358979, 4e-7);
+    VT_CHECK(quat_eq(vsr_quat_normalize(pi_x), pi_x, 0));
+    VT_CHECK(quat_eq(vsr_quat_mul(pi_x, vsr_quat_conj(pi_x)), Q(1, 0, 0, 0), 0));
+    /* angle: non-finite -> pi; zero -> 0 */
+    VT_NEAR(vsr_quat_angle(Q(nan, 0, 0, 0)), 3.14159265358979, 4e-7);
+    VT_NEAR(vsr_quat_angle(zero), 0, 0);
+    VT_NEAR(vsr_quat_angle_between(Q(1, 0, 0, 0), Q(inf, 0, 0, 0)), 3.14159265358979, 4e-7);
+}
+
+static void test_angle(void)
+{
+    vt_rng r = vt_rng_make(4);
+    double worst = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_quat a = draw_unit_quat(&r), b = draw_unit_quat(&r);
+        double ref = rq_angle_between(rq_of(a), rq_of(b));
+        double e = fabs((double)vsr_quat_angle_between(a, b) - ref);
+        if (e / EPS > worst) worst = e / EPS;
+    }
+    vt_measure("angle_between_err", worst, "eps abs rad");
+    VT_LE(worst, 16);
+    /* tiny angles keep full relative precision (2 atan2 form, not acos) */
+    vsr_quat t = vsr_quat_from_rotvec(vsr_vec3_make(0, 0, 1e-6f));
+    VT_NEAR(vsr_quat_angle(t) / 1e-6, 1.0, 4 * EPS);
+    VT_NEAR(vsr_quat_angle(vsr_quat_scale(t, -3.0f)) / 1e-6, 1.0, 4 * EPS);
+}
+
+static void test_parallel_perpendicular(void)
+{
+    vsr_quat a = Q(0.3f, 1, 2, 3), b = Q(-5, 2, 4, 6), c = Q(1, -2, 1, 0), d = Q(1, 0, 0, 0);
+    VT_CHECK(vsr_quat_parallel(a, b, 1e-6f));
+    VT_CHECK(!vsr_quat_parallel(a, c, 1e-3f));
+    VT_CHECK(vsr_quat_perpendicular(a, c, 1e-6f));
+    VT_CHECK(!vsr_quat_perpendicular(a, b, 1e-3f));
+    VT_CHECK(vsr_quat_parallel(a, d, 0) && vsr_quat_perpendicular(a, d, 0));   /* zero vector part */
+    VT_CHECK(vsr_quat_parallel(Q(0, 1e-30f, 2e-30f, 3e-30f), Q(0, 1e30f, 2e30f, 3e30f), 1e-6f));
+    VT_CHECK(!vsr_quat_parallel(Q(0, NAN, 0, 0), a, 1));
+    /* seed 3.2.4 definitions: S = p_v q_v; parallel iff S - conj S = 0, perpendicular iff S + conj S = 0 */
+    vsr_quat s_ab = vsr_quat_mul(vsr_quat_from_vec3(vsr_quat_ve(a)), vsr_quat_from_vec3(vsr_quat_ve(b)));
+    VT_CHECK(vsr_vec3_norm(vsr_quat_ve(vsr_quat_sub(s_ab, vsr_quat_conj(s_ab)))) < 1e-5f);
+    vsr_quat s_ac = vsr_quat_mul(vsr_quat_from_vec3(vsr_quat_ve(a)), vsr_quat_from_vec3(vsr_quat_ve(c)));
+    VT_CHECK(fabsf(vsr_quat_add(s_ac, vsr_quat_conj(s_ac)).w) < 1e-6f);
+}
+
+static void test_deriv(void)
+{
+    /* dU/dt = U P^b / 2 (seed 4.4) against a central difference of U(t) = U0 Q(omega t) */
+    vsr_quat u0 = vsr_quat_normalize(Q(0.5f, -0.1f, 0.7f, 0.2f));
+    vsr_vec3 w = vsr_vec3_make(0.3f, -1.2f, 0.8f);
+    rq ru0 = rq_of(u0);
+    double h = 1e-4;
+    rv wp = { w.x * h, w.y * h, w.z * h }, wm = { -w.x * h, -w.y * h, -w.z * h };
+    rq up = rq_mul(ru0, rv_to_quat(wp)), um = rq_mul(ru0, rv_to_quat(wm));
+    rq fd = rq_scale((rq){ up.w - um.w, up.x - um.x, up.y - um.y, up.z - um.z }, 1.0 / (2 * h));
+    VT_CHECK(rq_dist_sign(vsr_quat_deriv(u0, w), fd) < 1e-6);
+    /* the derivative of a unit quaternion is tangent: u . du = 0 */
+    VT_NEAR(vsr_quat_dot(u0, vsr_quat_deriv(u0, w)), 0.0, 1e-7);
+    /* n-frame form: dU/dt = P^n U / 2 with P^n = U P^b conj(U) */
+    vsr_vec3 w_n = vsr_quat_rotate(u0, w);
+    vsr_quat dn = vsr_quat_scale(vsr_quat_mul(vsr_quat_from_vec3(w_n), u0), 0.5f);
+    VT_CHECK(quat_eq(dn, vsr_quat_deriv(u0, w), 1e-6f));
+}
+
+void suite_quat(void)
+{
+    test_hamilton_basis();
+    test_appendix_a_properties();
+    test_product_bound();
+    test_norm_normalize_bounds();
+    test_inverse_and_quotients();
+    test_corners();
+    test_angle();
+    test_parallel_perpendicular();
+    test_deriv();
+}

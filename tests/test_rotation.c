@@ -1,0 +1,384 @@
+/* Rotations and conversions: conventions pinned by tests, error bounds
+ * against the double reference, and the corners (near pi, tiny angles,
+ * non-orthogonal DCMs, gimbal lock, antiparallel vectors). */
+#include "vt.h"
+#include "ref.h"
+
+#define N_RANDOM 10000
+#define PI 3.14159265358979323846
+
+static double vdist(vsr_vec3 a, rv b)
+{
+    double dx = fabs(a.x - b.x), dy = fabs(a.y - b.y), dz = fabs(a.z - b.z);
+    return dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz);
+}
+
+static void test_rotate(void)
+{
+    vt_rng r = vt_rng_make(21);
+    double worst = 0, worst_inv = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_quat u = draw_unit_quat(&r);
+        double s = pow(10.0, vt_rng_uniform(&r, -6, 6));
+        vsr_vec3 v = draw_vec3(&r, s);
+        /* the reference rotates by the float u's exact (slightly non-unit) value, normalised */
+        rq ru = rq_normalize(rq_of(u));
+        double nv = rv_norm(rv_of(v));
+        double e = vdist(vsr_quat_rotate(u, v), rq_rotate(ru, rv_of(v))) / nv;
+        double ei = vdist(vsr_quat_rotate_inv(u, v), rq_rotate(rq_conj(ru), rv_of(v))) / nv;
+        if (e / EPS > worst) worst = e / EPS;
+        if (ei / EPS > worst_inv) worst_inv = ei / EPS;
+    }
+    vt_measure("rotate_err", worst, "eps rel |v|");
+    vt_measure("rotate_inv_err", worst_inv, "eps rel |v|");
+    VT_LE(worst, 6);
+    VT_LE(worst_inv, 6);
+    /* seed 3.2.5 / 3.3: a vector along the axis is unchanged; one perpendicular
+     * turns by twice the quaternion angle phi, right-handed */
+    vsr_quat qz90 = vsr_quat_from_axis_angle(vsr_vec3_make(0, 0, 1), (float)(PI / 2));
+    vsr_vec3 ex = vsr_quat_rotate(qz90, vsr_vec3_make(1, 0, 0));
+    VT_NEAR(ex.x, 0, 1e-7); VT_NEAR(ex.y, 1, 1e-7); VT_NEAR(ex.z, 0, 1e-7);
+    vsr_vec3 ez = vsr_quat_rotate(qz90, vsr_vec3_make(0, 0, 2));
+    VT_NEAR(ez.x, 0, 0); VT_NEAR(ez.y, 0, 0); VT_NEAR(ez.z, 2, 2e-7);
+}
+
+/* Seed 3.4, Figures 2a/2b: three 90 deg rotations about x, y, z.
+ * Reverse order U3 U2 U1 turns about the initial axes, forward order
+ * U1 U2 U3 about the current (body) axes. */
+static void test_composition_figures(void)
+{
+    float h = (float)(PI / 2);
+    vsr_quat ux = vsr_quat_from_axis_angle(vsr_vec3_make(1, 0, 0), h);
+    vsr_quat uy = vsr_quat_from_axis_angle(vsr_vec3_make(0, 1, 0), h);
+    vsr_quat uz = vsr_quat_from_axis_angle(vsr_vec3_make(0, 0, 1), h);
+    vsr_vec3 e[3] = { vsr_vec3_make(1, 0, 0), vsr_vec3_make(0, 1, 0), vsr_vec3_make(0, 0, 1) };
+    /* 2a: rotate the frame step by step about the fixed axes */
+    vsr_quat qa = vsr_quat_mul(uz, vsr_quat_mul(uy, ux));
+    for (int k = 0; k < 3; k++) {
+        vsr_vec3 step = vsr_quat_rotate(uz, vsr_quat_rotate(uy, vsr_quat_rotate(ux, e[k])));
+        vsr_vec3 once = vsr_quat_rotate(qa, e[k]);
+        VT_CHECK(fabsf(step.x - once.x) < 1e-6f && fabsf(step.y - once.y) < 1e-6f && fabsf(step.z - once.z) < 1e-6f);
+    }
+    /* 90x then 90y then 90z about fixed axes: x -> x -> -z -> -z; y -> z -> z -> z... checked numerically */
+    vsr_vec3 x_a = vsr_quat_rotate(qa, e[0]);
+    VT_NEAR(x_a.x, 0, 1e-6); VT_NEAR(x_a.y, 0, 1e-6); VT_NEAR(x_a.z, -1, 1e-6);
+    /* 2b: forward order = each about the current axes: the second rotation is
+     * about the once-rotated y axis, the third about the twice-rotated z */
+    vsr_quat qb = vsr_quat_mul(ux, vsr_quat_mul(uy, uz));
+    vsr_vec3 y1 = vsr_quat_rotate(ux, e[1]);
+    vsr_quat uy_cur = vsr_quat_from_axis_angle(y1, h);
+    vsr_quat q12 = vsr_quat_mul(uy_cur, ux);
+    vsr_vec3 z2 = vsr_quat_rotate(q12, e[2]);
+    vsr_quat uz_cur = vsr_quat_from_axis_angle(z2, h);
+    vsr_quat q123 = vsr_quat_mul(uz_cur, q12);
+    VT_CHECK(vsr_quat_angle_between(qb, q123) < 1e-6f);
+    VT_CHECK(vsr_quat_angle_between(qa, qb) > 1.0f);   /* the two orders differ */
+    /* frame-named composition: q_nc = q_nb q_bc */
+    vsr_quat q_nb = vsr_quat_normalize(vsr_quat_make(0.9f, 0.1f, -0.3f, 0.2f));
+    vsr_quat q_bc = vsr_quat_normalize(vsr_quat_make(0.2f, 0.7f, 0.1f, -0.4f));
+    vsr_vec3 v_c = vsr_vec3_make(0.3f, -2, 1);
+    vsr_vec3 v_n1 = vsr_quat_rotate(q_nb, vsr_quat_rotate(q_bc, v_c));
+    vsr_vec3 v_n2 = vsr_quat_rotate(vsr_quat_mul(q_nb, q_bc), v_c);
+    VT_CHECK(fabsf(v_n1.x - v_n2.x) < 1e-5f && fabsf(v_n1.y - v_n2.y) < 1e-5f && fabsf(v_n1.z - v_n2.z) < 1e-5f);
+}
+
+static double mdist(vsr_mat3 m, rm ref)
+{
+    double w = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) if (fabs(m.m[i][j] - ref.m[i][j]) > w) w = fabs(m.m[i][j] - ref.m[i][j]);
+    return w;
+}
+
+static void test_dcm(void)
+{
+    vt_rng r = vt_rng_make(22);
+    double wto = 0, wfrom = 0, wconv = 0, wcomp = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_quat u = draw_unit_quat(&r);
+        rq ru = rq_normalize(rq_of(u));
+        vsr_mat3 m = vsr_quat_to_mat3(u);
+        double e = mdist(m, rq_to_mat(ru));
+        if (e / EPS > wto) wto = e / EPS;
+        /* from a float matrix: compare with the double quaternion of that exact matrix */
+        rm rmm;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        double ef = rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rmm)));
+        if (ef / EPS > wfrom) wfrom = ef / EPS;
+        /* convention: M v == rotate(u, v) */
+        vsr_vec3 v = draw_unit_vec3(&r);
+        vsr_vec3 a = vsr_mat3_mul_vec3(m, v), b = vsr_quat_rotate(u, v);
+        double ec = fabs(a.x - b.x) + fabs(a.y - b.y) + fabs(a.z - b.z);
+        if (ec / EPS > wconv) wconv = ec / EPS;
+        /* C(q1 q2) = C(q1) C(q2) */
+        vsr_quat u2 = draw_unit_quat(&r);
+        vsr_mat3 c12 = vsr_quat_to_mat3(vsr_quat_mul(u, u2));
+        vsr_mat3 c1c2 = vsr_mat3_mul(m, vsr_quat_to_mat3(u2));
+        rm ref;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) ref.m[i][j] = c1c2.m[i][j];
+        double em = mdist(c12, ref);
+        if (em / EPS > wcomp) wcomp = em / EPS;
+    }
+    vt_measure("to_mat3_err", wto, "eps");
+    vt_measure("from_mat3_err", wfrom, "eps");
+    VT_LE(wto, 8);
+    VT_LE(wfrom, 8);
+    VT_LE(wconv, 12);
+    VT_LE(wcomp, 24);
+    /* w >= 0 always */
+    VT_CHECK(vsr_quat_from_mat3(vsr_quat_to_mat3(vsr_quat_make(-0.5f, 0.5f, 0.5f, 0.5f))).w >= 0.0f);
+}
+
+/* Rotations within 1e-4 of pi about every axis: Shepperd's pivot keeps full precision. */
+static void test_dcm_near_pi(void)
+{
+    vt_rng r = vt_rng_make(23);
+    double worst = 0;
+    for (int n = 0; n < 3000; n++) {
+        vsr_vec3 axis = n < 3 ? vsr_vec3_make(n == 0, n == 1, n == 2) : draw_unit_vec3(&r);
+        double ang = PI - vt_rng_uniform(&r, 0, 1e-4);
+        rv ax = rv_of(axis);
+        double na = rv_norm(ax);
+        rv a = { ax.x / na * ang, ax.y / na * ang, ax.z / na * ang };
+        rq ru = rv_to_quat(a);
+        rm rmat = rq_to_mat(ru);
+        vsr_mat3 m;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] = (float)rmat.m[i][j];
+        rm rmf;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmf.m[i][j] = m.m[i][j];
+        double e = rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rmf)));
+        if (e / EPS > worst) worst = e / EPS;
+    }
+    vt_measure("from_mat3_near_pi_err", worst, "eps");
+    VT_LE(worst, 8);
+    /* exactly pi about x, y, z: diag(1,-1,-1) etc. */
+    vsr_mat3 px = { { { 1, 0, 0 }, { 0, -1, 0 }, { 0, 0, -1 } } };
+    vsr_quat q = vsr_quat_from_mat3(px);
+    VT_NEAR(fabsf(q.x), 1, 2 * EPS); VT_NEAR(q.w, 0, 2 * EPS);
+    vsr_mat3 pz = { { { -1, 0, 0 }, { 0, -1, 0 }, { 0, 0, 1 } } };
+    q = vsr_quat_from_mat3(pz);
+    VT_NEAR(fabsf(q.z), 1, 2 * EPS);
+}
+
+/* A non-orthogonal DCM (integrated drift, rounding) gives the nearest rotation, unit norm. */
+static void test_dcm_non_orthogonal(void)
+{
+    vt_rng r = vt_rng_make(24);
+    double wsmall = 0, wbig = 0, wnorm = 0;
+    for (int n = 0; n < 2000; n++) {
+        vsr_quat u = draw_unit_quat(&r);
+        vsr_mat3 m = vsr_quat_to_mat3(u);
+        double defect = n % 2 ? 1e-3 : 3e-2;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] += (float)vt_rng_uniform(&r, -defect, defect);
+        rm rmm;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        vsr_quat q = vsr_quat_from_mat3(m);
+        double e = rq_dist_sign(q, rm_to_quat(rm_nearest_rotation(rmm)));
+        if (n % 2) { if (e > wsmall) wsmall = e; } else if (e > wbig) wbig = e;
+        double en = fabs(rq_norm(rq_of(q)) - 1.0);
+        if (en / EPS > wnorm) wnorm = en / EPS;
+    }
+    vt_measure("from_mat3_nearest_err_defect1e-3", wsmall, "abs");
+    vt_measure("from_mat3_nearest_err_defect3e-2", wbig, "abs");
+    VT_LE(wsmall, 2e-6);
+    VT_LE(wbig, 2e-6);
+    VT_LE(wnorm, 2);
+    /* garbage: zero and NaN matrices give the identity */
+    vsr_mat3 z = { { { 0 } } };
+    vsr_quat qz = vsr_quat_from_mat3(z);
+    VT_CHECK(qz.w >= 1.0f && qz.x <= 0.0f && qz.x >= 0.0f);
+    vsr_mat3 nn = { { { NAN, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } } };
+    VT_CHECK(vsr_quat_is_finite(vsr_quat_from_mat3(nn)));
+}
+
+static void test_rotvec(void)
+{
+    vt_rng r = vt_rng_make(25);
+    double wrt = 0, wfrom = 0, wto = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        /* magnitudes log-uniform from 1e-20 to pi */
+        double mag = n % 2 ? pow(10.0, vt_rng_uniform(&r, -20, log10(PI))) : vt_rng_uniform(&r, 0, PI);
+        vsr_vec3 dir = draw_unit_vec3(&r);
+        vsr_vec3 a = vsr_vec3_scale(dir, (float)mag);
+        double na = rv_norm(rv_of(a));
+        if (!(na > 0)) continue;
+        vsr_quat q = vsr_quat_from_rotvec(a);
+        double ef = rq_dist_sign(q, rv_to_quat(rv_of(a)));
+        /* relative precision of the tiny vector part too */
+        rq rq_ref = rv_to_quat(rv_of(a));
+        double ev = fabs(q.x - rq_ref.x) + fabs(q.y - rq_ref.y) + fabs(q.z - rq_ref.z);
+        double nv = fabs(rq_ref.x) + fabs(rq_ref.y) + fabs(rq_ref.z);
+        ev /= nv;
+        if (ef / EPS > wfrom) wfrom = ef / EPS;
+        if (ev / EPS > wfrom) wfrom = ev / EPS;
+        vsr_vec3 b = vsr_quat_to_rotvec(q);
+        double et = vdist(b, rv_of(a)) / na;
+        if (et / EPS > wrt) wrt = et / EPS;
+        /* to_rotvec alone against the double inverse of the float quaternion */
+        vsr_quat u = draw_unit_quat(&r);
+        rv ref = rq_to_rotvec(rq_of(u));
+        double nr = rv_norm(ref);
+        double eto = vdist(vsr_quat_to_rotvec(u), ref) / (nr > 1e-30 ? nr : 1);
+        if (eto / EPS > wto) wto = eto / EPS;
+    }
+    vt_measure("from_rotvec_err", wfrom, "eps rel");
+    vt_measure("to_rotvec_err", wto, "eps rel");
+    vt_measure("rotvec_roundtrip_err", wrt, "eps rel |a|");
+    VT_LE(wfrom, 4);
+    VT_LE(wto, 8);
+    VT_LE(wrt, 8);
+    /* tiny rotation vectors: 1e-20 rad keeps full relative precision */
+    vsr_vec3 t = vsr_vec3_make(1e-20f, -2e-20f, 0.5e-20f);
+    vsr_vec3 tb = vsr_quat_to_rotvec(vsr_quat_from_rotvec(t));
+    VT_NEAR(tb.x / 1e-20, 1, 4 * EPS); VT_NEAR(tb.y / -2e-20, 1, 4 * EPS); VT_NEAR(tb.z / 0.5e-20, 1, 4 * EPS);
+    vsr_vec3 t38 = vsr_vec3_make(3e-38f, 0, 0);   /* near FLT_MIN */
+    VT_NEAR(vsr_quat_to_rotvec(vsr_quat_from_rotvec(t38)).x / 3e-38, 1, 4 * EPS);
+    /* |result| in [0, pi]: -q gives the same vector; a 3pi/2 rotation comes back as -pi/2 */
+    vsr_quat q = vsr_quat_from_rotvec(vsr_vec3_make(0, 0, (float)(1.5 * PI)));
+    vsr_vec3 back = vsr_quat_to_rotvec(q);
+    VT_NEAR(back.z, -PI / 2, 4e-7);
+    vsr_vec3 neg = vsr_quat_to_rotvec(vsr_quat_scale(vsr_quat_from_rotvec(vsr_vec3_make(0.1f, 0.2f, 0.3f)), -1));
+    VT_NEAR(neg.x, 0.1, 1e-7); VT_NEAR(neg.y, 0.2, 1e-7); VT_NEAR(neg.z, 0.3, 1e-7);
+    /* zero, w = -0 and non-finite */
+    vsr_vec3 z = vsr_quat_to_rotvec(vsr_quat_make(-0.0f, 0, 0, 0));
+    VT_CHECK(z.x == 0 && z.y == 0 && z.z == 0);
+    vsr_vec3 pi_x = vsr_quat_to_rotvec(vsr_quat_make(-0.0f, 1, 0, 0));
+    VT_NEAR(fabsf(pi_x.x), PI, 4e-7);
+    VT_CHECK(vsr_quat_from_rotvec(vsr_vec3_make(NAN, 0, 0)).w >= 1.0f);
+    VT_CHECK(vsr_quat_from_rotvec(vsr_vec3_make(0, INFINITY, 0)).w >= 1.0f);
+    vsr_vec3 zn = vsr_quat_to_rotvec(vsr_quat_make(NAN, 0, 0, 1));
+    VT_CHECK(zn.x == 0 && zn.y == 0 && zn.z == 0);
+    /* non-unit input: same vector */
+    vsr_vec3 s3 = vsr_quat_to_rotvec(vsr_quat_scale(vsr_quat_from_rotvec(vsr_vec3_make(0.4f, -0.2f, 1)), 1e20f));
+    VT_NEAR(s3.x, 0.4, 2e-7); VT_NEAR(s3.z, 1, 4e-7);
+    /* axis-angle agrees with the rotation vector and ignores the axis length */
+    vsr_quat aa = vsr_quat_from_axis_angle(vsr_vec3_make(0, 3, 4), 0.7f);
+    vsr_quat rvq = vsr_quat_from_rotvec(vsr_vec3_make(0, 0.6f * 0.7f, 0.8f * 0.7f));
+    VT_CHECK(rq_dist_sign(aa, rq_of(rvq)) < 2 * EPS);
+    VT_CHECK(vsr_quat_from_axis_angle(vsr_vec3_make(0, 0, 0), 1.0f).w >= 1.0f);
+    VT_CHECK(vsr_quat_from_axis_angle(vsr_vec3_make(1, 0, 0), NAN).w >= 1.0f);
+}
+
+static void test_euler(void)
+{
+    vt_rng r = vt_rng_make(26);
+    double wrt = 0, wq = 0, wfrom = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_euler e = { (float)vt_rng_uniform(&r, -PI, PI), (float)vt_rng_uniform(&r, -1.5, 1.5),
+                        (float)vt_rng_uniform(&r, -PI, PI) };   /* |pitch| <= 1.5: away from lock */
+        vsr_quat q = vsr_quat_from_euler(e);
+        double ef = rq_dist_sign(q, re_to_quat(e.roll, e.pitch, e.yaw));
+        if (ef / EPS > wfrom) wfrom = ef / EPS;
+        vsr_euler b = vsr_quat_to_euler(q);
+        double d[3] = { fabs(b.roll - e.roll), fabs(b.pitch - e.pitch), fabs(b.yaw - e.yaw) };
+        for (int k = 0; k < 3; k++) { if (d[k] > PI) d[k] = 2 * PI - d[k]; if (d[k] / EPS > wrt) wrt = d[k] / EPS; }
+        /* quaternion round trip from any attitude, including near lock */
+        vsr_quat u = draw_unit_quat(&r);
+        double eq = rq_dist_sign(vsr_quat_from_euler(vsr_quat_to_euler(u)), rq_of(u));
+        if (eq / EPS > wq) wq = eq / EPS;
+    }
+    vt_measure("from_euler_err", wfrom, "eps");
+    vt_measure("euler_roundtrip_err", wrt, "eps abs rad");
+    vt_measure("quat_euler_quat_err", wq, "eps");
+    VT_LE(wfrom, 8);
+    VT_LE(wrt, 16);
+    VT_LE(wq, 16);
+    /* convention: q = Rz(yaw) Ry(pitch) Rx(roll) as quaternion products */
+    vsr_euler e = { 0.3f, -0.4f, 1.2f };
+    vsr_quat qx = vsr_quat_from_axis_angle(vsr_vec3_make(1, 0, 0), e.roll);
+    vsr_quat qy = vsr_quat_from_axis_angle(vsr_vec3_make(0, 1, 0), e.pitch);
+    vsr_quat qz = vsr_quat_from_axis_angle(vsr_vec3_make(0, 0, 1), e.yaw);
+    VT_CHECK(rq_dist_sign(vsr_quat_from_euler(e), rq_of(vsr_quat_mul(qz, vsr_quat_mul(qy, qx)))) < 4 * EPS);
+    /* pure yaw of +90 deg (NED: nose from north to east) maps body x to n-frame y */
+    vsr_vec3 xb = vsr_quat_rotate(vsr_quat_from_euler((vsr_euler){ 0, 0, (float)(PI / 2) }), vsr_vec3_make(1, 0, 0));
+    VT_NEAR(xb.y, 1, 1e-7);
+    /* positive pitch raises the nose: body x gets a negative down (z) component */
+    vsr_vec3 xp = vsr_quat_rotate(vsr_quat_from_euler((vsr_euler){ 0, 0.5f, 0 }), vsr_vec3_make(1, 0, 0));
+    VT_CHECK(xp.z < -0.4f);
+    /* gimbal lock, documented: roll = 0, yaw carries the vertical rotation, round trip exact */
+    for (int s = -1; s <= 1; s += 2) {
+        vsr_euler lock = { 0.7f, (float)(s * PI / 2), -0.4f };
+        vsr_quat ql = vsr_quat_from_euler(lock);
+        vsr_euler bl = vsr_quat_to_euler(ql);
+        VT_NEAR(bl.roll, 0, 0);
+        VT_NEAR(bl.pitch, s * PI / 2, 4e-4);
+        VT_CHECK(vsr_quat_angle_between(vsr_quat_from_euler(bl), ql) < 1e-6f);
+        /* yaw - roll (pitch +pi/2) or yaw + roll (pitch -pi/2) is what is observable */
+        double expect = s > 0 ? -0.4 - 0.7 : -0.4 + 0.7;
+        VT_NEAR(bl.yaw, expect, 1e-6);
+    }
+    /* ranges */
+    vsr_euler rng = vsr_quat_to_euler(vsr_quat_make(-0.1f, 0.2f, -0.9f, 0.3f));
+    VT_CHECK(fabsf(rng.roll) <= (float)PI && fabsf(rng.pitch) <= (float)(PI / 2) && fabsf(rng.yaw) <= (float)PI);
+    /* zero and NaN -> all zero */
+    vsr_euler z = vsr_quat_to_euler(vsr_quat_make(NAN, 0, 0, 0));
+    VT_CHECK(z.roll == 0 && z.pitch == 0 && z.yaw == 0);
+    z = vsr_quat_to_euler(vsr_quat_make(0, 0, 0, 0));
+    VT_CHECK(z.roll == 0 && z.pitch == 0 && z.yaw == 0);
+}
+
+static void test_two_vectors(void)
+{
+    vt_rng r = vt_rng_make(27);
+    double worst = 0, wnear = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_vec3 a = vsr_vec3_scale(draw_unit_vec3(&r), (float)pow(10.0, vt_rng_uniform(&r, -10, 10)));
+        vsr_vec3 b = vsr_vec3_scale(draw_unit_vec3(&r), (float)pow(10.0, vt_rng_uniform(&r, -10, 10)));
+        vsr_quat q = vsr_quat_from_two_vectors(a, b);
+        rv ra = rv_of(a), rb = rv_of(b);
+        double na = rv_norm(ra), nb = rv_norm(rb);
+        rv an = { ra.x / na, ra.y / na, ra.z / na }, bn = { rb.x / nb, rb.y / nb, rb.z / nb };
+        rv got = rq_rotate(rq_of(q), an);
+        double e = fabs(got.x - bn.x) + fabs(got.y - bn.y) + fabs(got.z - bn.z);
+        /* shortest: the rotation angle equals the angle between the vectors */
+        double ang = atan2(rv_norm((rv){ an.y * bn.z - an.z * bn.y, an.z * bn.x - an.x * bn.z, an.x * bn.y - an.y * bn.x }),
+                           an.x * bn.x + an.y * bn.y + an.z * bn.z);
+        double eang = fabs(vsr_quat_angle(q) - ang);
+        if (e / EPS > worst) worst = e / EPS;
+        if (eang / EPS > worst) worst = eang / EPS;
+        VT_CHECK(q.w >= 0.0f);
+        /* near-antiparallel, delta = 1e-3 rad from it: the shortest rotation's
+         * axis is ill-conditioned there (error ~ eps / delta), measured */
+        vsr_vec3 an_f = vsr_vec3_scale(a, 1.0f / (float)na);
+        vsr_vec3 p = vsr_vec3_cross(draw_unit_vec3(&r), an_f);
+        p = vsr_vec3_scale(p, 1.0f / vsr_vec3_norm(p));
+        vsr_vec3 c = vsr_vec3_add(vsr_vec3_scale(an_f, -cosf(1e-3f)), vsr_vec3_scale(p, sinf(1e-3f)));
+        vsr_quat qn = vsr_quat_from_two_vectors(a, c);
+        rv rc = rv_of(c);
+        double nc = rv_norm(rc);
+        rv cn = { rc.x / nc, rc.y / nc, rc.z / nc };
+        rv gn = rq_rotate(rq_of(qn), an);
+        double en = fabs(gn.x - cn.x) + fabs(gn.y - cn.y) + fabs(gn.z - cn.z);
+        if (en > wnear) wnear = en;
+    }
+    vt_measure("from_two_vectors_err", worst, "eps");
+    vt_measure("from_two_vectors_near_antiparallel_err", wnear, "abs (1e-3 rad from antiparallel)");
+    VT_LE(worst, 8);
+    VT_LE(wnear, 1e-6);
+    /* exactly antiparallel, along each axis and a generic direction: rotation by pi, maps from to to */
+    vsr_vec3 dirs[4] = { vsr_vec3_make(1, 0, 0), vsr_vec3_make(0, -2, 0), vsr_vec3_make(0, 0, 5), vsr_vec3_make(1, 2, 3) };
+    for (int k = 0; k < 4; k++) {
+        vsr_quat q = vsr_quat_from_two_vectors(dirs[k], vsr_vec3_scale(dirs[k], -3));
+        VT_NEAR(vsr_quat_angle(q), PI, 4e-7);
+        VT_NEAR(rq_norm(rq_of(q)), 1, 2 * EPS);
+        vsr_vec3 f = vsr_vec3_scale(dirs[k], 1.0f / vsr_vec3_norm(dirs[k]));
+        vsr_vec3 g = vsr_quat_rotate(q, f);
+        VT_NEAR(g.x, -f.x, 4 * EPS); VT_NEAR(g.y, -f.y, 4 * EPS); VT_NEAR(g.z, -f.z, 4 * EPS);
+    }
+    /* parallel -> identity; zero / NaN -> identity */
+    VT_CHECK(vsr_quat_angle(vsr_quat_from_two_vectors(vsr_vec3_make(1, 2, 3), vsr_vec3_make(2, 4, 6))) < 1e-6f);
+    VT_CHECK(vsr_quat_from_two_vectors(vsr_vec3_make(0, 0, 0), vsr_vec3_make(1, 0, 0)).w >= 1.0f);
+    VT_CHECK(vsr_quat_from_two_vectors(vsr_vec3_make(NAN, 0, 0), vsr_vec3_make(1, 0, 0)).w >= 1.0f);
+}
+
+void suite_rotation(void)
+{
+    test_rotate();
+    test_composition_figures();
+    test_dcm();
+    test_dcm_near_pi();
+    test_dcm_non_orthogonal();
+    test_rotvec();
+    test_euler();
+    test_two_vectors();
+}
