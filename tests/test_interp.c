@@ -1,0 +1,125 @@
+/* Interpolation: slerp against the double reference, its corners, nlerp, and
+ * the seed's 4.5 construction. */
+#include "vt.h"
+#include "ref.h"
+
+#define N_RANDOM 10000
+
+static void test_slerp_bound(void)
+{
+    vt_rng r = vt_rng_make(31);
+    double worst = 0, wunit = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_quat a = draw_unit_quat(&r), b = draw_unit_quat(&r);
+        if (n % 4 == 1) b = vsr_quat_normalize(vsr_quat_add(a, vsr_quat_scale(draw_quat(&r, 1), 1e-3f)));  /* close */
+        if (n % 4 == 2) b = vsr_quat_scale(b, -1.0f);
+        float t = (float)vt_rng_uniform(&r, 0, 1);
+        vsr_quat s = vsr_quat_slerp(a, b, t);
+        double e = rq_dist_sign(s, rq_slerp(rq_of(a), rq_of(b), t));
+        if (e / EPS > worst) worst = e / EPS;
+        double eu = fabs(rq_norm(rq_of(s)) - 1);
+        if (eu / EPS > wunit) wunit = eu / EPS;
+    }
+    vt_measure("slerp_err", worst, "eps");
+    vt_measure("slerp_unit_err", wunit, "eps");
+    VT_LE(worst, 16);
+    VT_LE(wunit, 2);
+}
+
+static void test_slerp_corners(void)
+{
+    vsr_quat a = vsr_quat_normalize(vsr_quat_make(0.3f, -0.5f, 0.7f, 0.1f));
+    vsr_quat b = vsr_quat_normalize(vsr_quat_make(-0.2f, 0.4f, 0.1f, 0.9f));
+    /* end points, shortest path (the result at t=1 is b or -b) */
+    VT_CHECK(rq_dist_sign(vsr_quat_slerp(a, b, 0), rq_of(a)) < 2 * EPS);
+    VT_CHECK(rq_dist_sign(vsr_quat_slerp(a, b, 1), rq_of(b)) < 4 * EPS);
+    /* constant angular rate: angle(a, slerp(t)) = t angle(a, b) */
+    float th = vsr_quat_angle_between(a, b);
+    for (int k = 1; k < 10; k++) {
+        float t = (float)k / 10.0f;
+        VT_NEAR(vsr_quat_angle_between(a, vsr_quat_slerp(a, b, t)), t * th, 8 * EPS);
+    }
+    /* shorter arc: with -b the path is the same rotation sequence */
+    vsr_quat s1 = vsr_quat_slerp(a, b, 0.3f), s2 = vsr_quat_slerp(a, vsr_quat_scale(b, -1), 0.3f);
+    VT_CHECK(rq_dist_sign(s1, rq_of(s2)) < 4 * EPS);
+    /* nearly equal inputs: 1e-6 rad apart, no 0/0, still on the arc */
+    vsr_quat c = vsr_quat_mul(a, vsr_quat_from_rotvec(vsr_vec3_make(1e-6f, 0, 0)));
+    vsr_quat m = vsr_quat_slerp(a, c, 0.5f);
+    VT_CHECK(vsr_quat_is_finite(m));
+    VT_NEAR(vsr_quat_angle_between(a, m), 0.5e-6, 1e-7);
+    VT_CHECK(rq_dist_sign(vsr_quat_slerp(a, a, 0.7f), rq_of(a)) < 2 * EPS);
+    /* antipodal inputs (b = -a, the same rotation): the result is that rotation */
+    vsr_quat na = vsr_quat_scale(a, -1);
+    VT_CHECK(rq_dist_sign(vsr_quat_slerp(a, na, 0.5f), rq_of(a)) < 2 * EPS);
+    /* 180 deg rotations apart (a.b = 0 on the 4-sphere): still unit and halfway */
+    vsr_quat e = vsr_quat_mul(a, vsr_quat_make(0, 1, 0, 0));
+    vsr_quat h = vsr_quat_slerp(a, e, 0.5f);
+    VT_NEAR(vsr_quat_angle_between(a, h), 3.14159265358979 / 2, 8 * EPS);
+    /* non-unit inputs are normalised; non-finite -> identity */
+    VT_CHECK(rq_dist_sign(vsr_quat_slerp(vsr_quat_scale(a, 7), vsr_quat_scale(b, 0.01f), 0.4f),
+                          rq_of(vsr_quat_slerp(a, b, 0.4f))) < 4 * EPS);
+    vsr_quat bad = vsr_quat_slerp(a, vsr_quat_make(NAN, 0, 0, 0), 0.5f);
+    VT_CHECK(bad.w >= 1.0f && bad.x <= 0.0f && bad.x >= 0.0f);
+    VT_CHECK(vsr_quat_slerp(a, b, NAN).w >= 1.0f);
+    /* zero quaternion (normalises to identity) gives a unit result */
+    VT_NEAR(rq_norm(rq_of(vsr_quat_slerp(vsr_quat_make(0, 0, 0, 0), b, 0.5f))), 1, 2 * EPS);
+}
+
+static void test_nlerp(void)
+{
+    vt_rng r = vt_rng_make(32);
+    double wunit = 0, wdev = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_quat a = draw_unit_quat(&r), b = draw_unit_quat(&r);
+        float t = (float)vt_rng_uniform(&r, 0, 1);
+        vsr_quat q = vsr_quat_nlerp(a, b, t);
+        double eu = fabs(rq_norm(rq_of(q)) - 1);
+        if (eu / EPS > wunit) wunit = eu / EPS;
+        /* on the same great circle as slerp, at most a few degrees off in parameter */
+        double d = rq_angle_between(rq_of(q), rq_slerp(rq_of(a), rq_of(b), t));
+        if (d > wdev) wdev = d;
+    }
+    vt_measure("nlerp_unit_err", wunit, "eps");
+    vt_measure("nlerp_vs_slerp_max", wdev, "rad");
+    VT_LE(wunit, 2);
+    VT_LE(wdev, 0.15);   /* the known non-constant rate of nlerp: < 8.6 deg over 90 deg arcs */
+    vsr_quat a = vsr_quat_normalize(vsr_quat_make(1, 2, 3, 4));
+    VT_CHECK(rq_dist_sign(vsr_quat_nlerp(a, vsr_quat_scale(a, -1), 0.5f), rq_of(a)) < 2 * EPS);
+    VT_CHECK(rq_dist_sign(vsr_quat_nlerp(a, vsr_quat_make(0, 0, 0, 0), 1.0f), rq_of(a)) < 2 * EPS);   /* degenerate -> a */
+}
+
+/* Seed 4.5: U_x0 = U10 (cos phi + u21 sin phi) walks the great circle from
+ * U10 (phi = 0) to U20 (phi = phi21 = acos(re U21)). */
+static void test_interp_seed(void)
+{
+    vt_rng r = vt_rng_make(33);
+    double worst = 0;
+    for (int n = 0; n < 1000; n++) {
+        vsr_quat u10 = draw_unit_quat(&r), u20 = draw_unit_quat(&r);
+        if (vsr_quat_dot(u10, u20) < 0) u20 = vsr_quat_scale(u20, -1);   /* compare on the short arc */
+        rq u21 = rq_mul(rq_conj(rq_of(u10)), rq_of(u20));
+        double phi21 = acos(u21.w > 1 ? 1 : u21.w);
+        float frac = (float)vt_rng_uniform(&r, 0, 1);
+        vsr_quat x = vsr_quat_interp_seed(u10, u20, (float)(frac * phi21));
+        /* on the short arc it is slerp at t = frac */
+        double e = rq_dist_sign(x, rq_slerp(rq_of(u10), rq_of(u20), frac));
+        if (e / EPS > worst) worst = e / EPS;
+    }
+    vt_measure("interp_seed_err", worst, "eps");
+    VT_LE(worst, 16);
+    vsr_quat u10 = vsr_quat_normalize(vsr_quat_make(0.1f, 0.9f, -0.3f, 0.2f));
+    vsr_quat u20 = vsr_quat_normalize(vsr_quat_make(0.8f, -0.1f, 0.5f, 0.2f));
+    VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, 0), rq_of(u10)) < 2 * EPS);
+    rq u21 = rq_mul(rq_conj(rq_of(u10)), rq_of(u20));
+    VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, (float)acos(u21.w)), rq_of(u20)) < 8 * EPS);
+    /* equal inputs: no direction; returns U10 */
+    VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u10, 0.3f), rq_of(u10)) < EPS);
+}
+
+void suite_interp(void)
+{
+    test_slerp_bound();
+    test_slerp_corners();
+    test_nlerp();
+    test_interp_seed();
+}
