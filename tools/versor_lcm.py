@@ -1,0 +1,305 @@
+"""Shared helpers of the versor LCM tools (versor-monitor, lcmlog2csv, plot-run).
+
+- makes the tools run inside the project venv (.venv) and find the Python
+  types that lcm-gen generated from tools/lcmtypes/ (build/lcmgen/python);
+- maps the channels of shared/design/LCM.md to their types and decodes
+  messages from the bus or from an LCM log (lcm.EventLog);
+- quaternion helpers for q_nb (w, x, y, z, Hamilton, body -> NED): Euler
+  angles in the aerospace ZYX convention (q = Rz(yaw) Ry(pitch) Rx(roll)) and
+  the attitude error angle 2 atan2(|e_v|, |e_w|) of e = conj(q_true) q_est;
+- RunState: everything a monitor shows (latest records, error against truth
+  joined by seq, node health, message rates).
+"""
+
+import math
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+VENV = os.path.join(ROOT, ".venv")
+
+
+def _ensure_venv():
+    """Re-executes the running tool with .venv/bin/python when started elsewhere."""
+    vpy = os.path.join(VENV, "bin", "python")
+    if os.path.realpath(sys.prefix) == os.path.realpath(VENV):
+        return
+    if os.environ.get("VERSOR_IN_VENV"):
+        return
+    if not os.path.exists(vpy):
+        sys.stderr.write("versor: %s is missing; run `make deps` in %s\n" % (vpy, ROOT))
+        sys.exit(2)
+    os.environ["VERSOR_IN_VENV"] = "1"
+    os.execv(vpy, [vpy, os.path.abspath(sys.argv[0])] + sys.argv[1:])
+
+
+_ensure_venv()
+
+LCMGEN_PY = os.environ.get("VERSOR_LCMGEN_PY", os.path.join(ROOT, "build", "lcmgen", "python"))
+LCMTYPES_DIR = os.path.join(ROOT, "tools", "lcmtypes")
+
+
+def _ensure_types():
+    """Generates the Python types (make's rule) when missing or older than a .lcm file."""
+    stamp = os.path.join(LCMGEN_PY, "versor", ".stamp")
+    newest = max((os.path.getmtime(os.path.join(LCMTYPES_DIR, f))
+                  for f in os.listdir(LCMTYPES_DIR) if f.endswith(".lcm")), default=0.0)
+    if "VERSOR_LCMGEN_PY" not in os.environ and (
+            not os.path.exists(stamp) or os.path.getmtime(stamp) < newest):
+        sys.stderr.write("versor: generating the LCM Python types (make lcmgen)\n")
+        rel = os.path.relpath(stamp, ROOT)
+        subprocess.run(["make", "-C", ROOT, "--no-print-directory", "-s", rel], check=True,
+                       stdout=sys.stderr)
+    if LCMGEN_PY not in sys.path:
+        sys.path.insert(0, LCMGEN_PY)
+
+
+_ensure_types()
+
+import lcm  # noqa: E402  (after the venv / path set-up above)
+import versor  # noqa: E402  generated package
+
+CH_ATTITUDE = "VERSOR_ATTITUDE"
+CH_TRUTH = "VERSOR_TRUTH"
+CH_IMU = "VERSOR_IMU"
+CH_HEALTH = "VERSOR_HEALTH"
+CH_SIM = "VERSOR_SIM"
+
+CHANNEL_TYPES = {
+    CH_ATTITUDE: versor.attitude_t,
+    CH_TRUTH: versor.truth_t,
+    CH_IMU: versor.imu_sample_t,
+    CH_HEALTH: versor.node_health_t,
+    CH_SIM: versor.sim_status_t,
+}
+CHANNELS = list(CHANNEL_TYPES)
+
+STATUS_NAMES = {
+    versor.attitude_t.STATUS_VALID: "valid",
+    versor.attitude_t.STATUS_DEGRADED: "degraded",
+    versor.attitude_t.STATUS_INVALID: "invalid",
+}
+
+# node_health_t counters in declaration order (everything but utime).
+HEALTH_FIELDS = [f for f in versor.node_health_t.__slots__ if f != "utime"]
+
+LOG_SYNC = b"\xed\xa1\xda\x01"
+
+
+def decode(channel, data):
+    """Decodes one message of a versor channel; None for other channels or bad data."""
+    typ = CHANNEL_TYPES.get(channel)
+    if typ is None:
+        return None
+    try:
+        return typ.decode(data)
+    except ValueError:
+        return None
+
+
+def read_log(path):
+    """Yields (log_timestamp_us, channel, message or None) for every event of an LCM log."""
+    log = lcm.EventLog(path, "r")
+    try:
+        for ev in log:
+            yield ev.timestamp, ev.channel, decode(ev.channel, ev.data)
+    finally:
+        log.close()
+
+
+def is_lcm_log(path):
+    """True when the file starts with LCM's event-log sync word."""
+    with open(path, "rb") as f:
+        return f.read(4) == LOG_SYNC
+
+
+# ---- quaternions (w, x, y, z) ---------------------------------------------
+
+def qconj(q):
+    return (q[0], -q[1], -q[2], -q[3])
+
+
+def qmul(a, b):
+    """Hamilton product a (x) b."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw)
+
+
+def qnorm(q):
+    return math.sqrt(sum(c * c for c in q))
+
+
+def euler_zyx(q):
+    """(roll, pitch, yaw) in rad of q_nb, aerospace ZYX: q = Rz(yaw) Ry(pitch) Rx(roll)."""
+    n = qnorm(q)
+    if not n > 0.0 or not math.isfinite(n):
+        return (math.nan, math.nan, math.nan)
+    w, x, y, z = (c / n for c in q)
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    s = max(-1.0, min(1.0, 2.0 * (w * y - z * x)))
+    pitch = math.asin(s)
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return (roll, pitch, yaw)
+
+
+def error_angle(q_est, q_true):
+    """Rotation angle (rad) of e = conj(q_true) (x) q_est: 2 atan2(|e_v|, |e_w|); q ~ -q."""
+    e = qmul(qconj(q_true), q_est)
+    return 2.0 * math.atan2(math.sqrt(e[1] ** 2 + e[2] ** 2 + e[3] ** 2), abs(e[0]))
+
+
+# ---- monitor state ----------------------------------------------------------
+
+class RunState:
+    """What the monitor shows, fed with (time_s, channel, message) events."""
+
+    RATE_WINDOW_S = 2.0
+    JOIN_KEEP = 4096  # unjoined records kept per side (by seq)
+
+    def __init__(self):
+        self.latest = {}
+        self.counts = {ch: 0 for ch in CHANNELS}
+        self.other_counts = {}
+        self.undecodable = 0
+        self.first_t = {}
+        self.last_t = {}
+        self.recent = {ch: [] for ch in CHANNELS}
+        self._att_by_seq = {}
+        self._truth_by_seq = {}
+        self.joined = 0
+        self.err_last_deg = None
+        self.err_last_seq = None
+        self.err_max_deg = 0.0
+        self._err_sq_sum = 0.0
+        self._err_sum = 0.0
+
+    def add(self, t, channel, msg):
+        """Takes one event at time t (s, bus receive time or log timestamp)."""
+        if channel not in CHANNEL_TYPES:
+            self.other_counts[channel] = self.other_counts.get(channel, 0) + 1
+            return
+        if msg is None:
+            self.undecodable += 1
+            return
+        self.counts[channel] += 1
+        self.first_t.setdefault(channel, t)
+        self.last_t[channel] = t
+        r = self.recent[channel]
+        r.append(t)
+        while r and r[0] < t - self.RATE_WINDOW_S:
+            r.pop(0)
+        self.latest[channel] = msg
+        if channel == CH_ATTITUDE:
+            self._join(msg.seq, att=msg)
+        elif channel == CH_TRUTH:
+            self._join(msg.seq, truth=msg)
+
+    def _join(self, seq, att=None, truth=None):
+        if att is not None:
+            truth = self._truth_by_seq.pop(seq, None)
+            if truth is None:
+                self._keep(self._att_by_seq, seq, att)
+                return
+        else:
+            att = self._att_by_seq.pop(seq, None)
+            if att is None:
+                self._keep(self._truth_by_seq, seq, truth)
+                return
+        err = math.degrees(error_angle(att.q, truth.q))
+        self.joined += 1
+        self._err_sum += err
+        self._err_sq_sum += err * err
+        self.err_max_deg = max(self.err_max_deg, err)
+        if self.err_last_seq is None or seq >= self.err_last_seq:
+            self.err_last_seq = seq
+            self.err_last_deg = err
+
+    def _keep(self, table, seq, msg):
+        table[seq] = msg
+        if len(table) > self.JOIN_KEEP:
+            for k in sorted(table)[: len(table) - self.JOIN_KEEP]:
+                del table[k]
+
+    def rate_hz(self, channel, now=None):
+        """Messages per second over the last RATE_WINDOW_S seconds (before `now`)."""
+        r = self.recent[channel]
+        if now is not None:
+            r = [x for x in r if x >= now - self.RATE_WINDOW_S]
+        if len(r) < 2:
+            return 0.0
+        span = r[-1] - r[0]
+        return (len(r) - 1) / span if span > 0 else 0.0
+
+    def mean_rate_hz(self, channel):
+        """Messages per second between the first and the last message of the channel."""
+        n = self.counts[channel]
+        if n < 2:
+            return 0.0
+        span = self.last_t[channel] - self.first_t[channel]
+        return (n - 1) / span if span > 0 else 0.0
+
+    @property
+    def err_mean_deg(self):
+        return self._err_sum / self.joined if self.joined else None
+
+    @property
+    def err_rms_deg(self):
+        return math.sqrt(self._err_sq_sum / self.joined) if self.joined else None
+
+    def snapshot(self, now=None, whole_run=False):
+        """Plain-text snapshot (list of lines). whole_run: rates as means over the run."""
+        L = []
+        att = self.latest.get(CH_ATTITUDE)
+        tru = self.latest.get(CH_TRUTH)
+        imu = self.latest.get(CH_IMU)
+        hl = self.latest.get(CH_HEALTH)
+        sim = self.latest.get(CH_SIM)
+        L.append("versor monitor")
+        if att is None:
+            L.append("attitude      : none received")
+        else:
+            r, p, y = (math.degrees(a) for a in euler_zyx(att.q))
+            L.append("attitude      : seq %d  t %.6f s  status %s"
+                     % (att.seq, att.sample_time_us * 1e-6, STATUS_NAMES.get(att.status, str(att.status))))
+            L.append("  q_nb        : w %+.6f x %+.6f y %+.6f z %+.6f  |q| %.6f"
+                     % (tuple(att.q) + (qnorm(att.q),)))
+            L.append("  euler (deg) : roll %+9.3f pitch %+9.3f yaw %+9.3f" % (r, p, y))
+            L.append("  rate (rad/s): %+.5f %+.5f %+.5f" % tuple(att.rate))
+        if tru is not None:
+            r, p, y = (math.degrees(a) for a in euler_zyx(tru.q))
+            L.append("truth         : seq %d  euler (deg) roll %+9.3f pitch %+9.3f yaw %+9.3f"
+                     % (tru.seq, r, p, y))
+        if self.joined:
+            L.append("error (deg)   : last %.6f (seq %d)  mean %.6f  rms %.6f  max %.6f  joined %d"
+                     % (self.err_last_deg, self.err_last_seq, self.err_mean_deg,
+                        self.err_rms_deg, self.err_max_deg, self.joined))
+        else:
+            L.append("error (deg)   : no attitude/truth pair with the same seq")
+        if imu is not None:
+            L.append("imu           : seq %d  gyro %+.5f %+.5f %+.5f rad/s  accel %+.4f %+.4f %+.4f m/s2%s  flags 0x%x"
+                     % ((imu.seq,) + tuple(imu.gyro) + tuple(imu.accel)
+                        + ("  mag %.2f %.2f %.2f uT" % tuple(imu.mag) if imu.has_mag else "",
+                           imu.flags & 0xffffffff)))
+        if hl is not None:
+            L.append("node health   :")
+            for i in range(0, len(HEALTH_FIELDS), 3):
+                L.append("  " + "  ".join("%-17s %10d" % (f, getattr(hl, f))
+                                          for f in HEALTH_FIELDS[i:i + 3]))
+        if sim is not None:
+            L.append("simulator     : scenario %s  sim_time %.3f s  frames %d  samples %d  faults %d%s"
+                     % (sim.scenario, sim.sim_time, sim.frames_sent, sim.samples_sent,
+                        sim.faults_injected, "  DONE" if sim.done else ""))
+        L.append("messages      : " + "  ".join(
+            "%s %d @ %.1f Hz" % (ch[len("VERSOR_"):].lower(), self.counts[ch],
+                                 self.mean_rate_hz(ch) if whole_run else self.rate_hz(ch, now))
+            for ch in CHANNELS))
+        if self.other_counts or self.undecodable:
+            L.append("other         : %s  undecodable %d" % (
+                " ".join("%s=%d" % kv for kv in sorted(self.other_counts.items())) or "-",
+                self.undecodable))
+        return L
