@@ -42,9 +42,12 @@ $(BUILD)/obj:
 
 -include $(sort $(wildcard mk/*.mk))
 
-# Runs every registered test target in order; the first failure stops it.
+# Runs every registered test target, the fast library checks first; the
+# first failure stops it.
+TEST_FIRST  := test-unit test-unit-san test-refs test-target test-cross
+TEST_ORDER   = $(foreach t,$(TEST_FIRST),$(filter $(t),$(TEST_TARGETS))) $(filter-out $(TEST_FIRST),$(TEST_TARGETS))
 test:
-	@set -e; for t in $(TEST_TARGETS); do \
+	@set -e; for t in $(TEST_ORDER); do \
 	  echo "==> make $$t"; $(MAKE) --no-print-directory $$t; done; \
 	echo "==> make test: all $(words $(TEST_TARGETS)) test targets passed"
 
