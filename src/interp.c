@@ -43,6 +43,11 @@ vsr_quat vsr_quat_interp_seed(vsr_quat u10, vsr_quat u20, float phi)
     vsr_vec3 v = vsr_quat_ve(u21);
     float nv = vsr_vec3_norm(v);
     if (!(nv > 0.0f) || !isfinite(nv) || !isfinite(phi)) return u10;
+    /* phi in [0, phi21] (seed 4.5): clamped, so that rounding noise in a
+     * near-identity U21 can never become a direction to extrapolate along. */
+    float phi21 = atan2f(nv, u21.w);
+    if (phi > phi21) phi = phi21;
+    if (phi < 0.0f) phi = 0.0f;
     float f = sinf(phi) / nv;                               /* u21_hat sin(phi) */
     return vsr_quat_mul(u10, vsr_quat_make(cosf(phi), f * v.x, f * v.y, f * v.z));
 }

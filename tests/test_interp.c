@@ -112,8 +112,9 @@ static void test_interp_seed(void)
     VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, 0), rq_of(u10)) < 2 * EPS);
     rq u21 = rq_mul(rq_conj(rq_of(u10)), rq_of(u20));
     VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, (float)acos(u21.w)), rq_of(u20)) < 8 * EPS);
-    /* equal inputs: no direction; returns U10 */
-    VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u10, 0.3f), rq_of(u10)) < EPS);
+    /* equal inputs: phi21 = 0, phi clamps to it; returns U10. Beyond phi21 it stops at U20. */
+    VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u10, 0.3f), rq_of(u10)) < 2 * EPS);
+    VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, 3.0f), rq_of(u20)) < 8 * EPS);
 }
 
 void suite_interp(void)

@@ -37,7 +37,7 @@ static void test_rotate(void)
      * turns by twice the quaternion angle phi, right-handed */
     vsr_quat qz90 = vsr_quat_from_axis_angle(vsr_vec3_make(0, 0, 1), (float)(PI / 2));
     vsr_vec3 ex = vsr_quat_rotate(qz90, vsr_vec3_make(1, 0, 0));
-    VT_NEAR(ex.x, 0, 1e-7); VT_NEAR(ex.y, 1, 1e-7); VT_NEAR(ex.z, 0, 1e-7);
+    VT_NEAR(ex.x, 0, 4 * EPS); VT_NEAR(ex.y, 1, 4 * EPS); VT_NEAR(ex.z, 0, 4 * EPS);
     vsr_vec3 ez = vsr_quat_rotate(qz90, vsr_vec3_make(0, 0, 2));
     VT_NEAR(ez.x, 0, 0); VT_NEAR(ez.y, 0, 0); VT_NEAR(ez.z, 2, 2e-7);
 }

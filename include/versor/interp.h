@@ -18,7 +18,7 @@ vsr_quat vsr_quat_nlerp(vsr_quat a, vsr_quat b, float t);
 /* The seed's 4.5 construction for unit U10, U20 (0-frame to 1- and 2-frames):
  * with U21 = conj(U10) U20 = cos(phi21) + u21 sin(phi21), returns U_x0 = U10 (cos(phi) + u21 sin(phi)),
  * the point at quaternion angle `phi` (half the rotation angle, 0..phi21)
- * along the great circle from U10 to U20. No shortest-arc flip (the seed's
+ * along the great circle from U10 to U20; phi is clamped to [0, phi21]. No shortest-arc flip (the seed's
  * form); vsr_quat_slerp is the usual shortest-path interface. */
 vsr_quat vsr_quat_interp_seed(vsr_quat u10, vsr_quat u20, float phi);
 
