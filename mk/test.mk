@@ -40,3 +40,11 @@ test-unit-san: $(UNIT_SAN)
 	UBSAN_OPTIONS=print_stacktrace=1 $(UNIT_SAN)
 
 TEST_TARGETS += test-unit test-unit-san
+
+# The measured error bounds (the `measure` lines of the unit tests) as a table.
+.PHONY: bounds
+bounds: $(UNIT)
+	@mkdir -p $(BUILD)/bench
+	@$(UNIT) | awk 'BEGIN { print "| suite | quantity | worst measured | unit |"; print "|---|---|---|---|" } \
+	  /^measure / { u = $$5; for (i = 6; i <= NF; i++) u = u " " $$i; printf "| %s | %s | %s | %s |\n", $$2, $$3, $$4, u }' \
+	  | tee $(BUILD)/bench/bounds.md

@@ -88,7 +88,7 @@ static void test_product_bound(void)
         double e = rq_dist_sign(vsr_quat_mul(p, q), ref) / (rq_norm(rq_of(p)) * rq_norm(rq_of(q)));
         if (e / EPS > worst) worst = e / EPS;
     }
-    vt_measure("mul_err", worst, "eps rel |p||q|");
+    vt_measure("mul_err", worst, "eps rel to norm(p) norm(q)");
     VT_LE(worst, 4);
 }
 

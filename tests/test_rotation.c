@@ -29,8 +29,8 @@ static void test_rotate(void)
         if (e / EPS > worst) worst = e / EPS;
         if (ei / EPS > worst_inv) worst_inv = ei / EPS;
     }
-    vt_measure("rotate_err", worst, "eps rel |v|");
-    vt_measure("rotate_inv_err", worst_inv, "eps rel |v|");
+    vt_measure("rotate_err", worst, "eps rel to norm(v)");
+    vt_measure("rotate_inv_err", worst_inv, "eps rel to norm(v)");
     VT_LE(worst, 6);
     VT_LE(worst_inv, 6);
     /* seed 3.2.5 / 3.3: a vector along the axis is unchanged; one perpendicular
@@ -223,7 +223,7 @@ static void test_rotvec(void)
     }
     vt_measure("from_rotvec_err", wfrom, "eps rel");
     vt_measure("to_rotvec_err", wto, "eps rel");
-    vt_measure("rotvec_roundtrip_err", wrt, "eps rel |a|");
+    vt_measure("rotvec_roundtrip_err", wrt, "eps rel to norm(a)");
     VT_LE(wfrom, 4);
     VT_LE(wto, 8);
     VT_LE(wrt, 8);

@@ -50,7 +50,7 @@ void suite_scipy(void)
         d = qdist(vsr_quat_slerp(p, q, scipy_t[i][0]), scipy_slerp_pq[i]); if (d > e_sl) e_sl = d;
     }
     vt_measure("mul_vs_scipy", e_mul / EPS, "eps");
-    vt_measure("rotate_vs_scipy", e_rot / EPS, "eps rel |v|");
+    vt_measure("rotate_vs_scipy", e_rot / EPS, "eps rel to norm(v)");
     vt_measure("to_mat3_vs_scipy", e_tm / EPS, "eps");
     vt_measure("from_mat3_vs_scipy", e_fm / EPS, "eps");
     vt_measure("from_rotvec_vs_scipy", e_frv / EPS, "eps");
