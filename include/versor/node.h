@@ -1,5 +1,162 @@
-/* Placeholder until its implementation lands (see the issue tracker). */
+/* The firmware IMU node's logic (CAN_PROTOCOL.md, LCM.md, docs/can.md):
+ * CAN frames in, attitude records out. Portable: real firmware and the host
+ * harness (host_sim/) link this same code and only wire it to a CAN driver
+ * and a telemetry link.
+ *
+ *   frames --vsr_can_asm--> samples --time checks--> vsr_att --> vsr_node_output
+ *
+ * Time comes from the sensor's timestamps, never from arrival times: the
+ * integrator advances by the elapsed sensor time (the classic u32 us clock
+ * unwrapped to u64, so the 71.6-minute wrap is invisible). Duplicates are
+ * dropped, time going backwards is rejected, gaps of up to bridge_max samples
+ * are bridged (DEGRADED), longer gaps, resynchronisation and stale input make
+ * the attitude INVALID until healthy_n healthy samples have passed. Every
+ * reject is counted (vsr_node_health). The output never holds NaN.
+ * Fixed size, caller-allocated, no allocation; bounded work per frame.
+ *
+ * Attitude convention: q_nb maps body vectors to the navigation frame (NED by
+ * default), v_n = q_nb v_b q_nb^-1 (seed 3.3, 4.4); rates are body-frame. */
 #ifndef VERSOR_NODE_H
 #define VERSOR_NODE_H
+
 #include "types.h"
+#include "att.h"
+#include "can_imu.h"
+
+/* Output status; the numbers are LCM attitude_t's status values. */
+typedef enum {
+    VSR_NODE_VALID    = 0,   /* healthy input, attitude propagated */
+    VSR_NODE_DEGRADED = 1,   /* propagated, but a gap was bridged, a value clipped or a
+                                sensor-invalid sample skipped within the last healthy_n samples */
+    VSR_NODE_INVALID  = 2    /* start-up, long gap, stale input, resync or numeric fault
+                                within the last healthy_n samples: do not trust */
+} vsr_node_status;
+
+typedef struct {
+    vsr_can_asm_config can;   /* encoding (can.kind: VSR_IMU_RATE classic, VSR_IMU_DELTA FD),
+                                 identifiers, assembler timeout */
+    vsr_att_method method;    /* default VSR_ATT_CONING2 for both encodings (classic rates
+                                 go through att's cubic increment reconstruction) */
+    vsr_att_recon  recon;     /* rate reconstruction for classic input, default CUBIC */
+    vsr_quat q0_nb;           /* attitude at the first sample's time; identity default */
+    uint32_t period_us;       /* nominal sample period; 0 (default) = learn it as the
+                                 shortest of the first 8 consecutive-seq intervals */
+    uint16_t bridge_max;      /* gaps of up to this many missing samples are bridged;
+                                 default 5 */
+    uint16_t healthy_n;       /* healthy samples before DEGRADED/INVALID clear; default 20 */
+    uint16_t resync_n;        /* consecutive, mutually consistent samples older than the
+                                 current time that make the node accept them as its new
+                                 timeline (sensor reset, or a bogus jump ahead); default 5 */
+    uint32_t max_gap_us;      /* any interval longer than this is a long gap (also while
+                                 the period is unknown); default 100000 */
+    uint32_t stale_us;        /* no sample for this long (host time) = stale; default 50000 */
+} vsr_node_config;
+
+/* Defaults for an encoding (VSR_IMU_RATE classic or VSR_IMU_DELTA FD). */
+vsr_node_config vsr_node_config_default(vsr_imu_kind kind);
+
+/* One attitude record: what the node publishes per processed sample. */
+typedef struct {
+    vsr_quat q_nb;            /* body -> NED attitude at sample_time_us, unit */
+    vsr_vec3 rate_b;          /* body rate, rad/s: the gyro (classic), dtheta / period (FD) */
+    uint8_t  status;          /* vsr_node_status */
+    uint32_t seq;             /* sample seq, unwrapped (the classic u16 extended to u32) */
+    uint64_t sample_time_us;  /* sensor time, unwrapped (classic u32 extended to u64) */
+    uint64_t rx_time_us;      /* host time of the frame that completed the sample */
+    float    dt_s;            /* sensor time integrated for this sample, s (0: none) */
+    uint16_t bridged;         /* missing samples bridged just before this one */
+    bool     integrated;      /* false: the sample was not used for the attitude
+                                 (first sample, sensor-invalid, after a long gap) */
+    vsr_imu_sample sample;    /* the decoded sample (wire time_us/seq, raw flags) */
+    bool     has_mag;         /* mag_b holds the newest magnetometer reading */
+    vsr_vec3 mag_b;           /* uT; from this sample or a MAG frame that came late */
+    uint32_t mag_seq;         /* wire seq of the sample the reading was latched with */
+} vsr_node_output;
+
+/* Health counters (LCM node_health_t). Frame-level classes are in can; the
+ * sample-level ones here. Accounting, at any time:
+ *   can.frames_rx  == can.frames_used + vsr_can_asm_rejected(&can) + can.frames_pending
+ *   can.samples_ok == samples_in (+ samples still in the assembler queue, normally 0)
+ *   samples_in     == samples_ok + dup_samples + time_backwards + samples_invalid */
+typedef struct {
+    vsr_can_asm_stats can;
+    uint32_t samples_in;       /* samples from the assembler */
+    uint32_t samples_ok;       /* accepted in time order (integrated, or used to start) */
+    uint32_t samples_lost;     /* samples that never arrived (seq gaps; time gaps when
+                                  seq is inconsistent), not counting invalid ones */
+    uint32_t dup_samples;      /* same seq and time as the previous sample: dropped */
+    uint32_t time_backwards;   /* time not after the previous sample's: dropped */
+    uint32_t samples_invalid;  /* sensor fault flag or gyro/dtheta invalid: not integrated */
+    uint32_t samples_clipped;  /* gyro/dtheta clip bits set: integrated, DEGRADED */
+    uint32_t gaps_bridged;     /* gaps of 1..bridge_max missing samples, bridged */
+    uint32_t gaps_long;        /* longer gaps: not integrated across, INVALID */
+    uint32_t invalid_periods;  /* times the status entered INVALID (start-up not counted) */
+    uint32_t stale_events;     /* times the input went stale */
+    uint32_t resyncs;          /* timeline restarts after resync_n older samples */
+    uint32_t time_wraps;       /* classic u32 us wraps crossed */
+    uint32_t att_rejected;     /* samples the integrator refused (too large a step) */
+    uint32_t numeric_faults;   /* non-finite attitude caught and replaced (never expected) */
+    uint32_t output_overruns;  /* records dropped because nobody popped them */
+    uint32_t period_us;        /* the sample period in use (0 while still learning) */
+    uint8_t  status;           /* current vsr_node_status */
+} vsr_node_health;
+
+#define VSR_NODE_QUEUE 4u      /* output records waiting for vsr_node_pop_output */
+
+/* The node (fields are not part of the contract). */
+typedef struct {
+    vsr_node_config cfg;
+    vsr_can_asm can;
+    vsr_att att;
+    vsr_node_health h;
+    vsr_node_output out[VSR_NODE_QUEUE];
+    vsr_node_output last;
+    uint8_t  out_head, out_count;
+    bool     have_prev, have_last, stale;
+    uint64_t raw_prev;        /* previous accepted sample: wire time (classic: u32 value) */
+    uint64_t t_prev;          /* ... unwrapped */
+    uint16_t seq_raw_prev;
+    uint32_t seq_prev;        /* ... unwrapped seq */
+    uint64_t rx_last;         /* host time of the last sample */
+    uint32_t learn_min;
+    uint8_t  learn_n;
+    uint16_t invalid_left, degraded_left, invalid_since_prev;
+    bool     cand;            /* resync candidate timeline */
+    uint64_t cand_raw;
+    uint16_t cand_n;
+    vsr_quat q_good;
+    vsr_vec3 rate_last;
+    bool     has_mag;
+    vsr_vec3 mag_b;
+    uint32_t mag_seq;
+} vsr_node;
+
+/* Initialises n (cfg NULL: classic defaults). Returns false, and uses the
+ * defaults of cfg->can.kind, when cfg is invalid. */
+bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg);
+/* Feeds one received frame (rx_time_us: host monotonic us). Returns the
+ * number of new output records (usually 0 or 1; more when held samples are
+ * released together). Any frame, any sequence, any time is safe. */
+size_t vsr_node_push_frame(vsr_node *n, const vsr_can_frame *f, uint64_t rx_time_us);
+/* Call when no frame arrived for a while: gives up timed-out partial samples
+ * (may release held ones: returns new records) and detects stale input. */
+size_t vsr_node_poll(vsr_node *n, uint64_t now_us);
+/* Takes the oldest output record; false when none. */
+bool vsr_node_pop_output(vsr_node *n, vsr_node_output *out);
+/* Output records waiting. */
+size_t vsr_node_outputs_ready(const vsr_node *n);
+/* The newest record produced (popped or not); NULL before the first. */
+const vsr_node_output *vsr_node_latest(const vsr_node *n);
+/* Counters, including the assembler's. */
+const vsr_node_health *vsr_node_get_health(const vsr_node *n);
+/* Current status (also after stale input, with no new record). */
+vsr_node_status vsr_node_get_status(const vsr_node *n);
+/* Current q_nb. */
+vsr_quat vsr_node_attitude(const vsr_node *n);
+/* Replaces the attitude (e.g. from an external alignment), keeping time and
+ * counters. Returns false and changes nothing for a zero or non-finite q_nb. */
+bool vsr_node_set_attitude(vsr_node *n, vsr_quat q_nb);
+/* "valid", "degraded", "invalid". */
+const char *vsr_node_status_name(vsr_node_status s);
+
 #endif

@@ -1,0 +1,391 @@
+/* The node logic (node.h): assembled samples -> time checks -> vsr_att ->
+ * output records and health counters. All time arithmetic is unsigned and
+ * wrap-aware; a rejected sample never touches the attitude. */
+#include <math.h>
+#include "versor/node.h"
+#include "versor/quat.h"
+#include "versor/vec3.h"
+
+#define LEARN_N 8u
+
+vsr_node_config vsr_node_config_default(vsr_imu_kind kind)
+{
+    vsr_node_config c;
+    c.can = vsr_can_asm_config_default(kind);
+    c.method = VSR_ATT_CONING2;
+    c.recon = VSR_ATT_RECON_CUBIC;
+    c.q0_nb = vsr_quat_identity();
+    c.period_us = 0;
+    c.bridge_max = 5;
+    c.healthy_n = 20;
+    c.resync_n = 5;
+    c.max_gap_us = 100000u;
+    c.stale_us = 50000u;
+    return c;
+}
+
+const char *vsr_node_status_name(vsr_node_status s)
+{
+    switch (s) {
+    case VSR_NODE_VALID:    return "valid";
+    case VSR_NODE_DEGRADED: return "degraded";
+    case VSR_NODE_INVALID:  return "invalid";
+    }
+    return "?";
+}
+
+static bool config_ok(const vsr_node_config *c)
+{
+    return c->method <= VSR_ATT_CONING3 && c->recon <= VSR_ATT_RECON_TRAPEZOID &&
+           vsr_quat_is_finite(c->q0_nb) && vsr_quat_norm(c->q0_nb) > 0.0f &&
+           c->healthy_n > 0 && c->bridge_max <= 255u && c->resync_n > 0 && c->max_gap_us > 0 && c->stale_us > 0 &&
+           c->period_us <= c->max_gap_us;
+}
+
+static void att_restart(vsr_node *n, vsr_quat q)
+{
+    vsr_att_init_recon(&n->att, q, n->cfg.method, n->cfg.recon);
+}
+
+bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg)
+{
+    vsr_node zero = {0};
+    *n = zero;
+    vsr_node_config c = vsr_node_config_default(cfg != NULL ? cfg->can.kind : VSR_IMU_RATE);
+    bool ok = true;
+    if (cfg != NULL) {
+        if (config_ok(cfg)) { c = *cfg; c.q0_nb = vsr_quat_normalize(cfg->q0_nb); }
+        else ok = false;
+    }
+    n->cfg = c;
+    if (!vsr_can_asm_init(&n->can, &c.can)) {
+        ok = false;
+        n->cfg.can = n->can.cfg;
+    }
+    att_restart(n, c.q0_nb);
+    n->q_good = c.q0_nb;
+    n->h.period_us = c.period_us;
+    n->h.status = VSR_NODE_INVALID;
+    n->invalid_left = c.healthy_n;
+    n->learn_min = UINT32_MAX;
+    return ok;
+}
+
+size_t vsr_node_outputs_ready(const vsr_node *n) { return n->out_count; }
+const vsr_node_output *vsr_node_latest(const vsr_node *n) { return n->have_last ? &n->last : NULL; }
+vsr_node_status vsr_node_get_status(const vsr_node *n) { return (vsr_node_status)n->h.status; }
+vsr_quat vsr_node_attitude(const vsr_node *n) { return n->q_good; }
+
+const vsr_node_health *vsr_node_get_health(const vsr_node *n) { return &n->h; }
+
+bool vsr_node_pop_output(vsr_node *n, vsr_node_output *out)
+{
+    if (n->out_count == 0) return false;
+    *out = n->out[n->out_head];
+    n->out_head = (uint8_t)((n->out_head + 1u) % VSR_NODE_QUEUE);
+    n->out_count--;
+    return true;
+}
+
+bool vsr_node_set_attitude(vsr_node *n, vsr_quat q_nb)
+{
+    if (!vsr_quat_is_finite(q_nb) || !(vsr_quat_norm(q_nb) > 0.0f)) return false;
+    vsr_quat q = vsr_quat_normalize(q_nb);
+    att_restart(n, q);
+    n->q_good = q;
+    return true;
+}
+
+/* ---- status ----------------------------------------------------------- */
+
+static void set_status(vsr_node *n, vsr_node_status s)
+{
+    if (s == VSR_NODE_INVALID && n->h.status != VSR_NODE_INVALID) n->h.invalid_periods++;
+    n->h.status = (uint8_t)s;
+}
+
+static void mark_invalid(vsr_node *n)
+{
+    n->invalid_left = n->cfg.healthy_n;
+    set_status(n, VSR_NODE_INVALID);
+}
+
+static void mark_degraded(vsr_node *n) { n->degraded_left = n->cfg.healthy_n; }
+
+/* After a sample: a healthy one counts down INVALID first, then DEGRADED. */
+static void settle_status(vsr_node *n, bool healthy)
+{
+    if (healthy) {
+        if (n->invalid_left > 0) n->invalid_left--;
+        else if (n->degraded_left > 0) n->degraded_left--;
+    }
+    if (n->invalid_left > 0) set_status(n, VSR_NODE_INVALID);
+    else if (n->degraded_left > 0 || !healthy) set_status(n, VSR_NODE_DEGRADED);
+    else set_status(n, VSR_NODE_VALID);
+}
+
+static void check_stale(vsr_node *n, uint64_t now)
+{
+    if (!n->have_prev || n->stale) return;
+    if (now > n->rx_last && now - n->rx_last > n->cfg.stale_us) {
+        n->stale = true;
+        n->h.stale_events++;
+        mark_invalid(n);
+    }
+}
+
+/* ---- time ------------------------------------------------------------- */
+
+/* Forward distance from wire time a to b: classic u32 (b after a when
+ * 0 < b - a < 2^31 mod 2^32), FD u64. Returns false when b is not after a. */
+static bool time_after(bool classic, uint64_t a, uint64_t b, uint64_t *d)
+{
+    if (classic) {
+        uint32_t x = (uint32_t)((b - a) & 0xFFFFFFFFu);
+        *d = x;
+        return x != 0u && x < 0x80000000u;
+    }
+    *d = b - a;
+    return b > a;
+}
+
+/* ---- one sample ------------------------------------------------------- */
+
+static void emit_record(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, uint64_t t, uint32_t seq,
+                        float dt_s, uint16_t bridged, bool integrated)
+{
+    vsr_node_output o;
+    o.q_nb = n->q_good;
+    o.rate_b = n->rate_last;
+    o.status = n->h.status;
+    o.seq = seq;
+    o.sample_time_us = t;
+    o.rx_time_us = rx;
+    o.dt_s = dt_s;
+    o.bridged = bridged;
+    o.integrated = integrated;
+    o.sample = *s;
+    o.has_mag = n->has_mag;
+    o.mag_b = n->mag_b;
+    o.mag_seq = n->mag_seq;
+    if (n->out_count == VSR_NODE_QUEUE) {
+        n->out_head = (uint8_t)((n->out_head + 1u) % VSR_NODE_QUEUE);
+        n->out_count--;
+        n->h.output_overruns++;
+    }
+    n->out[(n->out_head + n->out_count) % VSR_NODE_QUEUE] = o;
+    n->out_count++;
+    n->last = o;
+    n->have_last = true;
+}
+
+static bool usable(const vsr_imu_sample *s)
+{
+    if ((s->flags & VSR_IMU_F_FAULT) || !(s->valid & VSR_IMU_VALID_GYRO)) return false;
+    vsr_vec3 w = s->kind == VSR_IMU_DELTA ? s->dtheta_b : s->gyro_b;
+    return vsr_vec3_is_finite(w);    /* cannot fail from int16/int32 wire values */
+}
+
+/* Takes the attitude from the integrator; a non-finite result (not expected:
+ * att guards its inputs) restarts it from the last good attitude. */
+static void take_attitude(vsr_node *n)
+{
+    vsr_quat q = vsr_att_get(&n->att);
+    float nn = vsr_quat_norm(q);
+    if (!vsr_quat_is_finite(q) || !(fabsf(nn - 1.0f) < 1e-3f)) {
+        n->h.numeric_faults++;
+        att_restart(n, n->q_good);
+        mark_invalid(n);
+        return;
+    }
+    n->q_good = q;
+}
+
+/* The unwrapped seq of wire seq raw: classic u16 extended by its signed
+ * distance from the previous one; FD as is. */
+static uint32_t seq_unwrap(const vsr_node *n, bool classic, uint32_t raw)
+{
+    if (!n->have_prev || !classic) return raw;
+    uint16_t d = (uint16_t)((raw - n->seq_raw_prev) & 0xFFFFu);
+    return (d & 0x8000u) ? n->seq_prev - (uint32_t)(0x10000u - d) : n->seq_prev + d;
+}
+
+/* The unwrapped time of wire time raw (classic: signed 32-bit distance from
+ * the previous; FD as is). Never below zero. */
+static uint64_t time_unwrap(const vsr_node *n, bool classic, uint64_t raw)
+{
+    if (!n->have_prev || !classic) return raw;
+    uint32_t d = (uint32_t)((raw - n->raw_prev) & 0xFFFFFFFFu);
+    if (!(d & 0x80000000u)) return n->t_prev + d;
+    uint32_t back = (uint32_t)(0u - d);
+    return n->t_prev >= back ? n->t_prev - back : raw;
+}
+
+/* Makes s the current sample of the timeline. */
+static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic)
+{
+    n->t_prev = time_unwrap(n, classic, s->time_us);
+    n->seq_prev = seq_unwrap(n, classic, s->seq);
+    n->raw_prev = s->time_us;
+    n->seq_raw_prev = (uint16_t)(s->seq & 0xFFFFu);
+    n->have_prev = true;
+    n->cand = false;
+    n->invalid_since_prev = 0;
+}
+
+static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
+{
+    bool classic = n->cfg.can.kind == VSR_IMU_RATE;
+    n->h.samples_in++;
+    n->rx_last = rx;
+    n->stale = false;
+    if (s->has_mag && (s->valid & VSR_IMU_VALID_MAG)) { n->has_mag = true; n->mag_b = s->mag_b; n->mag_seq = s->seq; }
+    bool ok_input = usable(s);
+    vsr_vec3 zero = vsr_vec3_make(0.0f, 0.0f, 0.0f);
+
+    if (!ok_input) {
+        /* Sensor-invalid: counted, not integrated, time not advanced (the next
+         * good sample bridges over it), unless it repeats or goes back. */
+        uint64_t d0 = 0;
+        if (n->have_prev && !time_after(classic, n->raw_prev, s->time_us, &d0)) {
+            if (d0 == 0u && ((s->seq - n->seq_raw_prev) & (classic ? 0xFFFFu : 0xFFFFFFFFu)) == 0u) n->h.dup_samples++;
+            else n->h.time_backwards++;
+            return;
+        }
+        n->h.samples_invalid++;
+        if (n->invalid_since_prev < UINT16_MAX) n->invalid_since_prev++;
+        mark_degraded(n);
+        settle_status(n, false);
+        emit_record(n, s, rx, time_unwrap(n, classic, s->time_us), seq_unwrap(n, classic, s->seq), 0.0f, 0, false);
+        return;
+    }
+    if (s->clip & VSR_IMU_CLIP_GYRO) n->h.samples_clipped++;
+
+    if (!n->have_prev) {
+        advance(n, s, classic);
+        n->h.samples_ok++;
+        n->rate_last = classic ? s->gyro_b : zero;
+        settle_status(n, false);
+        emit_record(n, s, rx, n->t_prev, n->seq_prev, 0.0f, 0, false);
+        return;
+    }
+
+    uint64_t d = 0;
+    bool after = time_after(classic, n->raw_prev, s->time_us, &d);
+    uint32_t sd = (s->seq - (classic ? n->seq_raw_prev : n->seq_prev)) & (classic ? 0xFFFFu : 0xFFFFFFFFu);
+
+    if (!after) {
+        if (d == 0u && sd == 0u) { n->h.dup_samples++; return; }
+        /* Not after the current time: rejected, unless it completes a run of
+         * resync_n samples consistent among themselves (a sensor reset, or the
+         * current time was a bogus jump ahead): then that run is the timeline. */
+        uint64_t dc = 0;
+        if (n->cand && time_after(classic, n->cand_raw, s->time_us, &dc) && dc <= n->cfg.max_gap_us) n->cand_n++;
+        else { n->cand = true; n->cand_n = 1; }
+        n->cand_raw = s->time_us;
+        if (n->cand_n < n->cfg.resync_n) { n->h.time_backwards++; return; }
+        n->h.resyncs++;
+        n->h.samples_ok++;
+        advance(n, s, classic);
+        att_restart(n, n->q_good);
+        mark_invalid(n);
+        n->rate_last = classic ? s->gyro_b : zero;
+        emit_record(n, s, rx, n->t_prev, n->seq_prev, 0.0f, 0, false);
+        return;
+    }
+
+    /* Missing samples: by seq when it is consistent, else by time. Gaps are
+     * classified by time once the period is known (by seq until then). */
+    bool seq_ok = sd != 0u && sd < (classic ? 0x8000u : 0x80000000u);
+    uint32_t per = n->h.period_us;
+    uint64_t miss_t = 0;
+    if (per > 0) {
+        uint64_t k = (d + per / 2u) / per;
+        miss_t = k > 0 ? k - 1u : 0u;
+    } else if (seq_ok) {
+        miss_t = sd - 1u;
+    }
+    uint64_t miss_s = seq_ok ? (uint64_t)(sd - 1u) : miss_t;
+    uint64_t lost = miss_s > n->invalid_since_prev ? miss_s - n->invalid_since_prev : 0u;
+    n->h.samples_lost += (uint32_t)(lost > 0xFFFFFFFFu ? 0xFFFFFFFFu : lost);
+    bool long_gap = d > n->cfg.max_gap_us || miss_t > n->cfg.bridge_max;
+    bool bridged = !long_gap && miss_t > 0u;
+
+    /* Learn the period from clean consecutive-seq intervals. */
+    if (per == 0 && sd == 1u && !long_gap && n->invalid_since_prev == 0) {
+        if (d < n->learn_min) n->learn_min = (uint32_t)d;
+        if (++n->learn_n >= LEARN_N) n->h.period_us = n->learn_min;
+    }
+    if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;
+    advance(n, s, classic);
+
+    float dt_s = (float)d * 1e-6f;
+    uint16_t nb = (uint16_t)(bridged ? miss_t : 0u);
+    bool healthy = !bridged && !(s->clip & VSR_IMU_CLIP_GYRO);
+    bool integrated = true;
+    uint32_t rej0 = vsr_att_rejected(&n->att);
+
+    if (long_gap) {
+        n->h.gaps_long++;
+        att_restart(n, n->q_good);
+        if (classic) { integrated = false; dt_s = 0.0f; }
+        else vsr_att_add_dtheta(&n->att, s->dtheta_b);   /* its own interval is measured */
+        mark_invalid(n);
+        healthy = false;
+    } else {
+        if (bridged) { n->h.gaps_bridged++; mark_degraded(n); }
+        if (classic) vsr_att_add_rate(&n->att, s->gyro_b, dt_s);
+        else for (uint64_t i = 0; i <= miss_t; i++) vsr_att_add_dtheta(&n->att, s->dtheta_b); /* rate hold */
+    }
+    if (vsr_att_rejected(&n->att) != rej0) {
+        n->h.att_rejected += vsr_att_rejected(&n->att) - rej0;
+        mark_invalid(n);
+        healthy = false;
+    }
+    if (s->clip & VSR_IMU_CLIP_GYRO) mark_degraded(n);
+    take_attitude(n);
+
+    /* Rate: the gyro, or the increment over one sample period. */
+    if (classic) {
+        n->rate_last = s->gyro_b;
+    } else {
+        float h = per > 0 ? (float)per * 1e-6f : (long_gap ? 0.0f : dt_s / (float)(miss_t + 1u));
+        n->rate_last = h > 0.0f ? vsr_vec3_scale(s->dtheta_b, 1.0f / h) : zero;
+        if (!vsr_vec3_is_finite(n->rate_last)) n->rate_last = zero;
+    }
+    n->h.samples_ok++;
+    settle_status(n, healthy);
+    emit_record(n, s, rx, n->t_prev, n->seq_prev, dt_s, nb, integrated);
+}
+
+/* Moves the assembler's output through the node. */
+static size_t drain(vsr_node *n, uint64_t rx)
+{
+    size_t made = 0;
+    vsr_imu_sample s;
+    vsr_can_mag m;
+    while (vsr_can_asm_pop(&n->can, &s)) {
+        uint8_t oc = n->out_count;
+        uint32_t ov = n->h.output_overruns;
+        process_sample(n, &s, rx);
+        made += (size_t)(n->out_count - oc) + (n->h.output_overruns - ov);
+    }
+    if (vsr_can_asm_pop_mag(&n->can, &m)) { n->has_mag = m.valid; n->mag_b = m.mag_b; n->mag_seq = m.seq; }
+    n->h.can = *vsr_can_asm_stats_get(&n->can);
+    return made;
+}
+
+size_t vsr_node_push_frame(vsr_node *n, const vsr_can_frame *f, uint64_t rx_time_us)
+{
+    check_stale(n, rx_time_us);
+    (void)vsr_can_asm_push(&n->can, f, rx_time_us);
+    return drain(n, rx_time_us);
+}
+
+size_t vsr_node_poll(vsr_node *n, uint64_t now_us)
+{
+    (void)vsr_can_asm_poll(&n->can, now_us);
+    size_t made = drain(n, now_us);
+    check_stale(n, now_us);
+    return made;
+}
