@@ -1,0 +1,198 @@
+#!/usr/bin/env bash
+# Turns the benchmark runs of mk/bench.mk into one table (build/bench/cycles.md).
+#
+#   report.sh <dir>
+#
+# <dir> holds (all produced by mk/bench.mk):
+#   host.txt         bench on the host (rdtsc)
+#   cg/cg.out.N      callgrind dumps, one per row (--dump-after=bench_row_done)
+#   m4f.txt          bench-m4f.elf under qemu-system-arm -M mps2-an386 -icount shift=0
+#   m4f.dis          objdump -d of bench-m4f.elf (the baselines' instructions)
+#   trace.txt        trace-m4f.elf's row list, trace.log its QEMU -d exec trace
+#   trace.dis        objdump -d of trace-m4f.elf, trace.sym its nm
+#   m4f.sym          nm -S of the Cortex-M4F library (code bytes)
+set -euo pipefail
+D=$1
+MCA=${MCA:-llvm-mca-14}
+
+# ---- callgrind: inclusive instructions per call of each row's routine ----
+cg_rows() {
+  local k=0 name f
+  while read -r name; do
+    f="$D/cg/cg.out.$((k + 2))"
+    if [ -f "$f" ]; then
+      gawk -v row="$name" '
+        function sym(row) {
+          if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
+          if (row ~ /^att_rate/) return "vsr_att_add_rate"
+          return "vsr_" row
+        }
+        function name_of(s,   id, n) {   # "(12) vsr_quat_mul" or "(12)"
+          if (match(s, /^\([0-9]+\)/)) {
+            id = substr(s, 2, RLENGTH - 2); n = substr(s, RLENGTH + 2)
+            if (n != "") names[id] = n
+            return names[id]
+          }
+          return s
+        }
+        BEGIN { want = sym(row) }
+        /^cfn=/ { callee = name_of(substr($0, 5)); next }
+        /^fn=/  { name_of(substr($0, 4)); next }
+        /^calls=/ { split(substr($0, 7), c, " "); ncalls = c[1]; getline; if (callee == want) { n += ncalls; ir += $2 }; next }
+        END { if (n > 0) printf "cg\t%s\t%.1f\n", row, ir / n }' "$f"
+    fi
+    k=$((k + 1))
+  done < <(gawk '$1 == "kind" { print $2 }' "$D/host.txt")
+}
+
+# ---- the M4F instruction trace: per row, executed instructions and llvm-mca cycles ----
+# A routine's calls are modelled one by one from an empty pipeline (-iterations=1)
+# and averaged; the integrator's samples as one back-to-back stream, per sample.
+mca_rows() {
+  mkdir -p "$D/mca"
+  rm -f "$D"/mca/*.s "$D"/mca/*.err
+  gawk -v dir="$D/mca" '
+    FILENAME ~ /trace\.txt$/ { if ($1 == "trace") stream[$2 + 1] = ($3 ~ /^att_/); next }
+    FILENAME ~ /trace\.sym$/ { if ($2 ~ /^[Tt]$/) { a = sprintf("%08x", strtonum("0x" $1)); entry[a] = 1; if ($3 == "bench_row_done") marker = a }; next }
+    FILENAME ~ /trace\.dis$/ {
+      if (match($0, /^ +[0-9a-f]+:\t/)) {
+        a = substr($0, RSTART, RLENGTH - 2); gsub(/ /, "", a); a = sprintf("%08x", strtonum("0x" a))
+        insn[a] = substr($0, RLENGTH + 1)
+      }
+      next
+    }
+    FILENAME ~ /trace\.log$/ {
+      if ($1 != "Trace") next
+      split($4, f, "/"); pc = f[2]; s = $NF
+      if (pc == marker) { g++; seg = 0; prevcall = 0; next }
+      incall = (s ~ /^call_/)
+      if (!seg && prevcall && !incall && (pc in entry) && g > 0) {
+        seg = 1; calls[g]++
+        out = dir "/" (g - 1) "." (stream[g] ? 0 : calls[g]) ".s"
+      }
+      if (seg && incall) seg = 0
+      if (seg) { n[g]++; print clean(insn[pc]) > out }
+      prevcall = incall
+      next
+    }
+    # objdump syntax to llvm-mc syntax: branch targets become one label,
+    # comments go, a VFP immediate takes the value objdump decodes.
+    function clean(t,   m, v, k) {
+      if (t ~ /^vmov(\.f32)?\t[sd][0-9]+, #[0-9]+\t@/) {
+        k = split(t, v, " "); m = v[k]
+        sub(/#[0-9]+\t@.*/, "#" m, t)
+      }
+      sub(/\t@.*/, "", t); sub(/ *@.*/, "", t)
+      gsub(/[0-9a-f]+ <[^>]*>/, ".Lend", t)
+      # llvm-mca 14 crashes on post-indexed ldr/pre-indexed str of sp: the
+      # same instructions as pop/push of one register.
+      if (match(t, /^ldr(\.w)?\t[a-z0-9]+, \[sp\], #4$/)) { split(t, v, /[\t,]/); t = "pop\t{" v[2] "}" }
+      if (match(t, /^str(\.w)?\t[a-z0-9]+, \[sp, #-4\]!$/)) { split(t, v, /[\t,]/); t = "push\t{" v[2] "}" }
+      # A call is "not modelled, 100 cycles" in llvm-mca: count it as the
+      # branch it is (the link register write is free on the M4).
+      sub(/^bl\t/, "b\t", t); sub(/^blx\t/, "bx\t", t)
+      return "\t" t
+    }
+    END { for (k in calls) printf "tr\t%d\t%d\t%d\n", k - 1, calls[k], n[k] }
+  ' "$D/trace.txt" "$D/trace.sym" "$D/trace.dis" "$D/trace.log" > "$D/mca/trace.tsv"
+  local k calls ins f sum c
+  while IFS=$'\t' read -r _ k calls ins; do
+    sum=0
+    for f in "$D/mca/$k".*.s; do
+      echo ".Lend:" >> "$f"
+      c=$("$MCA" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$f" 2>>"$D/mca/$k.err" |
+          gawk '/^Total Cycles:/ { print $3 }') || true
+      [ -n "$c" ] || { sum=; break; }
+      sum=$((sum + c))
+    done
+    printf 'tr\t%s\t%s\t%s\t%s\n' "$k" "$calls" "$ins" "${sum:-?}"
+  done < "$D/mca/trace.tsv"
+}
+
+# ---- the table ----
+{
+  cat "$D/host.txt" | sed 's/^/host /'
+  cat "$D/m4f.txt" | sed 's/^/m4f /'
+  gawk '$1 == "trace" { printf "trow\t%d\t%s\n", $2, $3 }' "$D/trace.txt"
+  cg_rows
+  mca_rows
+  # Straight-line baselines: instructions up to and including the return.
+  gawk '/^[0-9a-f]+ <base_[a-z_]+>:/ { k = $2; gsub(/[<>:]/, "", k); sub(/^base_/, "", k); on = 1; n = 0; next }
+        on && /^ +[0-9a-f]+:\t/ { n++; if ($0 ~ /\tbx\tlr|\tpop\t.*pc}|\tldmia.*pc}/) { printf "base\t%s\t%d\n", k, n; on = 0 } }
+        /^$/ { on = 0 }' "$D/m4f.dis"
+  gawk 'NF == 4 && $3 ~ /^[Tt]$/ { printf "bytes\t%s\t%d\n", $4, strtonum("0x" $2) }' "$D/m4f.sym"
+} | gawk -F'\t' '
+  function sym(row) {
+    if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
+    if (row ~ /^att_rate/) return "vsr_att_add_rate"
+    return "vsr_" row
+  }
+  # host/m4f lines are space separated inside field 1
+  $1 ~ /^(host|m4f) / {
+    split($1, w, " "); p = w[1]
+    if (w[2] == "clock") { clk[p] = w[3] }
+    if (w[2] == "calib") { ipt = w[3] / w[4] }
+    if (w[2] == "bench") { v[p, w[3], w[4]] = w[5]; vmed[p, w[3], w[4]] = w[6]; if (p == "host" && !(w[3] in seen)) { seen[w[3]] = 1; rows[++nr] = w[3] } }
+    if (w[2] == "kind") kind[w[3]] = w[4]
+    next
+  }
+  $1 == "trow"  { trow[$2] = $3; next }
+  $1 == "cg"    { cg[$2] = $3; next }
+  $1 == "tr"    { tcalls[trow[$2]] = $3; tins[trow[$2]] = $4; tcyc[trow[$2]] = $5; next }
+  $1 == "base"  { bins[$2] = $3; next }
+  $1 == "bytes" { bytes[$2] = $3; next }
+  function f1(x) { return x == "" ? "-" : sprintf("%.1f", x) }
+  function m4_ins(r) {   # exact executed instructions per call, icount, call - base + the baseline own
+    if (!(("m4f", r, "call") in v) || !(kind[r] in bins) || ipt == 0) return ""
+    return (v["m4f", r, "call"] - v["m4f", r, "base"]) * ipt + bins[kind[r]]
+  }
+  function m4_cyc(r) { return (r in tcalls) && tcyc[r] != "?" && tcalls[r] > 0 ? tcyc[r] / tcalls[r] : "" }
+  END {
+    print "# versor benchmark\n"
+    print "One row per public routine (the integrator: per sample, after a few samples of the same input kind)."
+    print "Host columns are " clk["host"] " ticks per call (min of " 15 " blocks of 256 calls); the Cortex-M4F"
+    print "columns come from QEMU and from a pipeline model, not from silicon (see How each figure is obtained).\n"
+    print "| routine | host thr | host lat | host call | host Ir/call | M4F bytes | M4F instr/call | M4F cycles/call |"
+    print "|---|--:|--:|--:|--:|--:|--:|--:|"
+    for (i = 1; i <= nr; i++) {
+      r = rows[i]; s = sym(r)
+      printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", r,
+        f1(v["host", r, "thr"]), f1(v["host", r, "lat"]), f1(v["host", r, "call"]),
+        (r in cg) ? cg[r] : "-", (s in bytes) ? bytes[s] : "-", f1(m4_ins(r)), f1(m4_cyc(r))
+    }
+    print "\n## Cortex-M4F targets (gcc -O2 -ffp-contract=fast -fno-math-errno)\n"
+    print "| routine | target | M4F instr/call | M4F cycles/call (llvm-mca) | met |"
+    print "|---|---|--:|--:|---|"
+    tgt("quat_mul", 23, 28, "<= 23 instructions, <= 28 cycles")
+    tgt("quat_rotate", 24, 27, "<= 24 instructions, <= 27 cycles")
+    tgt("quat_normalize", 0, 45, "<= 45 cycles, exact to 2 eps")
+    tgt("quat_to_mat3", 0, 36, "<= 36 cycles")
+    tgt("quat_from_mat3", 0, 80, "<= 80 cycles")
+    tgt("att_dtheta_coning2", 0, 120, "<= 120 cycles per sample")
+    print "\n## How each figure is obtained\n"
+    print "- **host thr**: " clk["host"] " ticks per call, independent calls over 256 inputs, routine inlined where its header"
+    print "  inlines it (throughput). **host lat**: each call takes the previous result (a dependency chain;"
+    print "  conversions as round trips, e.g. from_mat3(to_mat3(q)), listed on from_mat3). **host call**: the"
+    print "  external copy in libversor.a through a function pointer (by-value quaternions cross the x86-64"
+    print "  ABI in packed XMM pairs, which is why the small routines are inline). Min of the blocks."
+    print "  rdtsc counts at the constant TSC rate, not core cycles."
+    print "- **host Ir/call**: `valgrind --tool=callgrind`, inclusive instructions per call of the external copy"
+    print "  (callees included), exact."
+    print "- **M4F bytes**: `nm -S` of the -O2 Cortex-M4F library, the function alone (callees not included)."
+    printf "- **M4F instr/call**: exact executed instructions, mean over 256 random inputs: QEMU mps2-an386 with\n"
+    printf "  `-icount shift=0` (one instruction per virtual ns), SysTick at the 25 MHz SYSCLK as the clock\n"
+    printf "  (calibrated with a counted loop: %.3f instructions per tick), the routine called through a pointer\n", ipt
+    print "  4096 times minus the same loop calling an empty function of the same signature, plus that"
+    print "  function'"'"'s own straight-line instructions. Includes the return, not the caller'"'"'s argument moves."
+    print "- **M4F cycles/call**: `llvm-mca-14 -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1` on the"
+    print "  instruction stream QEMU actually executed (`-singlestep -d exec`) for 8 inputs (integrator: 128"
+    print "  samples), callees such as sinf included, divided by the calls. A static model: it does not know"
+    print "  flash wait states or the branch-taken refill, so a board can be slower; DWT CYCCNT on a board is"
+    print "  the truth (the same bench.c prints it there)."
+  }
+  function tgt(r, imax, cmax, text,   ins, cyc, ok) {
+    ins = m4_ins(r); cyc = m4_cyc(r); ok = "yes"
+    if (imax > 0 && (ins == "" || ins + 0 > imax + 0.05)) ok = "NO"
+    if (cyc == "" || cyc + 0 > cmax + 0.05) ok = "NO"
+    printf "| %s | %s | %s | %s | %s |\n", r, text, f1(ins), f1(cyc), ok
+  }'
