@@ -1,7 +1,7 @@
 /* The strapdown attitude integrator (seed 4.4, ../reference/CONING.md):
  * q_nb(t+h) = q_nb(t) (x) Q(phi), applied additively on a double-float
  * quaternion. Delta-angle and rate inputs, five methods, rate-to-increment
- * reconstruction. See att.h for the conventions. */
+ * reconstruction, jitter-aware coning coefficients. See att.h. */
 #include <float.h>
 #include <math.h>
 #include "versor/att.h"
@@ -13,6 +13,12 @@ enum { INPUT_NONE, INPUT_DTHETA, INPUT_RATE };
 #define MAX_STEP2 (VSR_ATT_MAX_STEP * VSR_ATT_MAX_STEP)
 /* Neighbouring spacings further apart than this ratio drop the cubic's far node. */
 #define RECON_RATIO 8.0f
+
+static inline vsr_vec3 v3(float x, float y, float z) { return vsr_vec3_make(x, y, z); }
+static inline vsr_vec3 vmad(vsr_vec3 a, vsr_vec3 b, float k)   /* a + k b */
+{ return v3(a.x + k * b.x, a.y + k * b.y, a.z + k * b.z); }
+
+/* --- double-float accumulation -------------------------------------------- */
 
 /* *hi + *lo += d with the rounding error of hi + d kept in lo (Knuth's
  * TwoSum: no ordering of |hi|, |d| needed; additions only, so FMA
@@ -35,6 +41,16 @@ static inline void acc_quat(vsr_att *s, vsr_quat d)
     acc(&s->q_hi.z, &s->q_lo.z, d.z);
 }
 
+/* a + b, its rounding error added to *err (TwoSum per component). */
+static inline vsr_vec3 vsum(vsr_vec3 a, vsr_vec3 b, vsr_vec3 *err)
+{
+    vsr_vec3 s = vsr_vec3_add(a, b);
+    vsr_vec3 bp = vsr_vec3_sub(s, a);
+    vsr_vec3 ap = vsr_vec3_sub(s, bp);
+    *err = vsr_vec3_add(*err, vsr_vec3_add(vsr_vec3_sub(a, ap), vsr_vec3_sub(b, bp)));
+    return s;
+}
+
 /* Scale q_hi + q_lo to unit norm by adding c q (c = 1/|q| - 1): a scaling
  * cannot rotate, and the add keeps the direction to double-float precision.
  * Folds q_lo into q_hi first so that |q_lo| <= ulp(q_hi)/2 again. */
@@ -54,27 +70,92 @@ static void renormalize(vsr_att *s)
     s->since_renorm = 0;
 }
 
-/* Commit one update: q_nb <- q_nb (x) (1 + e), e = Q(phi) - 1 or the RK4 /
- * Euler increment. */
-static void commit(vsr_att *s, vsr_quat e)
+static inline void after_commit(vsr_att *s)
 {
-    acc_quat(s, vsr_quat_mul(s->q_hi, e));
     s->since_renorm++;
     if (s->method == VSR_ATT_EULER || s->method == VSR_ATT_RK4 || s->since_renorm >= VSR_ATT_RENORM_EVERY)
         renormalize(s);
 }
 
-static inline vsr_vec3 v3(float x, float y, float z) { return vsr_vec3_make(x, y, z); }
-static inline vsr_vec3 vmad(vsr_vec3 a, vsr_vec3 b, float k)   /* a + k b */
-{ return v3(a.x + k * b.x, a.y + k * b.y, a.z + k * b.z); }
+/* Commit one update: q_nb <- q_nb (x) (1 + e), e = Q(phi) - 1 or the RK4 /
+ * Euler increment. */
+static void commit(vsr_att *s, vsr_quat e)
+{
+    acc_quat(s, vsr_quat_mul(s->q_hi, e));
+    after_commit(s);
+}
 
-/* Two-sample rotation vector a + b + (2/3) a x b (CONING.md). */
-static inline vsr_vec3 coning2(vsr_vec3 a, vsr_vec3 b)
-{ return vmad(vsr_vec3_add(a, b), vsr_vec3_cross(a, b), 2.0f / 3.0f); }
+/* As commit, e having a known low vector part e_lo: q_hi (x) (0, e_lo) is
+ * far below ulp(q_hi) and goes straight into q_lo. */
+static void commit_split(vsr_att *s, vsr_quat e, vsr_vec3 e_lo)
+{
+    acc_quat(s, vsr_quat_mul(s->q_hi, e));
+    vsr_quat d = vsr_quat_mul(s->q_hi, vsr_quat_from_vec3(e_lo));
+    s->q_lo = vsr_quat_add(s->q_lo, d);
+    after_commit(s);
+}
 
-/* Three-sample rotation vector (Lee 1990 / Ignagni "algorithm E"):
- * a + b + c + (9/20) a x c + (27/40) b x (c - a). */
-static inline vsr_vec3 coning3(vsr_vec3 a, vsr_vec3 b, vsr_vec3 c)
+/* Q(phi + phi_lo) - 1 = e + (0, e_lo): the series of vsr_rotvec_expm1 with the
+ * rounding of f = sin(n/2)/n and of f phi recovered (Fast2Sum, fmaf), so that
+ * a constant increment does not repeat the same rounding every sample. */
+static void expm1_split(vsr_vec3 phi, vsr_vec3 phi_lo, vsr_quat *e, vsr_vec3 *e_lo)
+{
+    float n2 = vsr_vec3_dot(phi, phi);
+    if (!(n2 < 0.09f)) {
+        *e = vsr_rotvec_expm1_large(phi);
+        *e_lo = vsr_vec3_scale(phi_lo, 0.5f);   /* f within 0.4 % of 1/2 here; lo is ~1e-8 relative */
+        return;
+    }
+    float t = n2 * (-1.0f / 48.0f + n2 * (1.0f / 3840.0f));
+    float f = 0.5f + t;
+    float f_lo = t - (f - 0.5f);                     /* Fast2Sum: 0.5 > |t|, f - 0.5 exact */
+    e->w = n2 * (-0.125f + n2 * (1.0f / 384.0f - n2 * (1.0f / 46080.0f)));
+    e->x = f * phi.x; e->y = f * phi.y; e->z = f * phi.z;
+    e_lo->x = fmaf(f, phi.x, -e->x) + (f_lo * phi.x + f * phi_lo.x);
+    e_lo->y = fmaf(f, phi.y, -e->y) + (f_lo * phi.y + f * phi_lo.y);
+    e_lo->z = fmaf(f, phi.z, -e->z) + (f_lo * phi.z + f * phi_lo.z);
+}
+
+/* --- update algorithms ------------------------------------------------------ */
+
+/* Two-sample rotation vector a + b + k a x b, k = 2/3 for equal durations
+ * (CONING.md), T^2 / (6 h1 h2) for durations h1, h2 (exact for a linear rate;
+ * it is the 2/3 of any spacing). */
+static inline vsr_vec3 coning2(vsr_vec3 a, vsr_vec3 b, float k)
+{ return vmad(vsr_vec3_add(a, b), vsr_vec3_cross(a, b), k); }
+
+/* Three-sample cross-product weights k12, k13, k23 of
+ * a + b + c + k12 a x b + k13 a x c + k23 b x c. Equal durations: Lee 1990 /
+ * Ignagni's (27/40, 9/20, 27/40), i.e. (9/20) a x c + (27/40) b x (c - a).
+ * Durations h1, h2, h3: the weights closest to those (least change) that
+ * still cancel pure coning to order (W h)^3 and (W h)^5, the two orders the
+ * equal-duration set cancels; so jitter costs almost nothing. */
+static void coning3_weights(float h1, float h2, float h3, float k[3])
+{
+    k[0] = 27.0f / 40.0f; k[1] = 9.0f / 20.0f; k[2] = 27.0f / 40.0f;
+    if (!(h1 > 0.0f && h2 > 0.0f && h3 > 0.0f)) return;
+    float hb = (h1 + h2 + h3) * (1.0f / 3.0f);
+    float u1 = h1 / hb, u2 = h2 / hb, u3 = h3 / hb;
+    /* Axial coning product of a_i x a_j, orders W^3 (A0) and W^5 (A1), and the
+     * exact correction (b0, b1), in units of the mean duration. */
+    float a0[3] = { 0.5f * u1 * u2 * (u1 + u2), 0.5f * u1 * u3 * (u1 + 2.0f * u2 + u3), 0.5f * u2 * u3 * (u2 + u3) };
+    float a1[3] = { -(1.0f / 24.0f) * a0[0] * 2.0f * (u1 * u1 + u1 * u2 + u2 * u2),
+                    -(1.0f / 24.0f) * a0[1] * 2.0f * (u1 * u1 + 2.0f * u1 * u2 + u1 * u3 + 2.0f * u2 * u2 + 2.0f * u2 * u3 + u3 * u3),
+                    -(1.0f / 24.0f) * a0[2] * 2.0f * (u2 * u2 + u2 * u3 + u3 * u3) };
+    float r0 = 9.0f / 4.0f, r1 = -243.0f / 240.0f;
+    float m00 = 0.0f, m01 = 0.0f, m11 = 0.0f;
+    for (int i = 0; i < 3; i++) {
+        r0 -= a0[i] * k[i]; r1 -= a1[i] * k[i];
+        m00 += a0[i] * a0[i]; m01 += a0[i] * a1[i]; m11 += a1[i] * a1[i];
+    }
+    float det = m00 * m11 - m01 * m01;
+    if (!(det > 1e-6f * m00 * m11)) return;            /* cannot happen for positive h; stay safe */
+    float l0 = (m11 * r0 - m01 * r1) / det, l1 = (m00 * r1 - m01 * r0) / det;
+    for (int i = 0; i < 3; i++) k[i] += a0[i] * l0 + a1[i] * l1;
+}
+
+/* Equal durations, two cross products: a + b + c + (9/20) a x c + (27/40) b x (c - a). */
+static inline vsr_vec3 coning3_equal(vsr_vec3 a, vsr_vec3 b, vsr_vec3 c)
 {
     vsr_vec3 p = vsr_vec3_add(vsr_vec3_add(a, b), c);
     p = vmad(p, vsr_vec3_cross(a, c), 9.0f / 20.0f);
@@ -102,45 +183,99 @@ static vsr_quat rk4_increment(vsr_vec3 w0, vsr_vec3 wm, vsr_vec3 w1)
     return vsr_quat_scale(m, 1.0f / 6.0f);
 }
 
+/* RK4 over two increments d1, d2 (durations h1, h2; 0 = equal) on the linear
+ * rate whose integrals over the two samples are d1 and d2. Equal durations:
+ * w(0) T = 3 d1 - d2, w(T/2) T = d1 + d2, w(T) T = 3 d2 - d1. */
+static vsr_quat rk4_two(vsr_vec3 d1, vsr_vec3 d2, float h1, float h2)
+{
+    if (!(h1 > 0.0f && h2 > 0.0f))
+        return rk4_increment(vsr_vec3_sub(vsr_vec3_scale(d1, 3.0f), d2), vsr_vec3_add(d1, d2),
+                             vsr_vec3_sub(vsr_vec3_scale(d2, 3.0f), d1));
+    /* means r1 = d1/h1, r2 = d2/h2; w = a + b t, b = 2 (r2 - r1)/T, a = r1 - b h1/2 */
+    float t = h1 + h2;
+    vsr_vec3 r1 = vsr_vec3_scale(d1, t / h1), r2 = vsr_vec3_scale(d2, t / h2);   /* r T */
+    vsr_vec3 bt = vsr_vec3_scale(vsr_vec3_sub(r2, r1), 2.0f);                   /* b T^2 */
+    vsr_vec3 w0 = vmad(r1, bt, -0.5f * h1 / t);
+    return rk4_increment(w0, vmad(w0, bt, 0.5f), vsr_vec3_add(w0, bt));
+}
+
+/* --- the open interval ------------------------------------------------------ */
+
 /* The rotation vector from the committed attitude to the end of the
  * increments held in the open interval (0, 1 or 2 of them). */
 static vsr_vec3 open_phi(const vsr_att *s)
 {
     if (s->n_dth == 0) return v3(0.0f, 0.0f, 0.0f);
     if (s->n_dth == 1) return s->dth[0];
-    return coning2(s->dth[0], s->dth[1]);
+    return coning2(s->dth[0], s->dth[1], 2.0f / 3.0f);
 }
 
-/* One increment through the method's update (the common path of both inputs;
- * the input is already checked). Leaves phi_pend = the open interval. */
-static void feed(vsr_att *s, vsr_vec3 d)
+static inline void hold(vsr_att *s, vsr_vec3 d, vsr_vec3 lo, float dur)
 {
+    s->dth[s->n_dth] = d; s->dth_lo[s->n_dth] = lo; s->dth_dur[s->n_dth] = dur;
+    s->n_dth++;
+}
+
+/* One increment d (+ low part lo) of duration dur (0: unknown, equal
+ * durations assumed) through the method's update; the input is checked.
+ * dur > 0 selects the compensated and jitter-aware path (rate input,
+ * vsr_att_add_dtheta_dt); dur == 0 the lean one. Leaves phi_pend = the
+ * open interval. */
+static void feed(vsr_att *s, vsr_vec3 d, vsr_vec3 lo, float dur)
+{
+    vsr_quat e;
+    vsr_vec3 e_lo;
+    bool precise = dur > 0.0f;
     switch (s->method) {
     case VSR_ATT_EULER:
-        commit(s, vsr_quat_from_vec3(vsr_vec3_scale(d, 0.5f)));
+        commit_split(s, vsr_quat_from_vec3(vsr_vec3_scale(d, 0.5f)), vsr_vec3_scale(lo, 0.5f));
         break;
     case VSR_ATT_RK4:
-        if (s->n_dth == 0) { s->dth[0] = d; s->n_dth = 1; break; }
-        /* The linear rate w(t) = a + b t whose integrals over the two samples
-         * are dth[0] and d gives w(0) 2h = 3 d1 - d2, w(h) 2h = d1 + d2,
-         * w(2h) 2h = 3 d2 - d1. */
-        commit(s, rk4_increment(vsr_vec3_sub(vsr_vec3_scale(s->dth[0], 3.0f), d),
-                                vsr_vec3_add(s->dth[0], d),
-                                vsr_vec3_sub(vsr_vec3_scale(d, 3.0f), s->dth[0])));
+        if (s->n_dth == 0) { hold(s, d, lo, dur); break; }
+        commit(s, rk4_two(s->dth[0], d, s->dth_dur[0], dur));
         s->n_dth = 0;
         break;
     case VSR_ATT_CONING2:
-        if (s->n_dth == 0) { s->dth[0] = d; s->n_dth = 1; break; }
-        commit(s, vsr_rotvec_expm1(coning2(s->dth[0], d)));
+        if (s->n_dth == 0) { hold(s, d, lo, dur); break; }
         s->n_dth = 0;
+        if (!(precise && s->dth_dur[0] > 0.0f)) {          /* the hot path: no division, no trig */
+            commit(s, vsr_rotvec_expm1(coning2(s->dth[0], d, 2.0f / 3.0f)));
+            break;
+        }
+        {
+            float h1 = s->dth_dur[0], t = h1 + dur;
+            vsr_vec3 err = vsr_vec3_add(s->dth_lo[0], lo);
+            vsr_vec3 phi = vsum(s->dth[0], d, &err);
+            phi = vsum(phi, vsr_vec3_scale(vsr_vec3_cross(s->dth[0], d), t * t / (6.0f * h1 * dur)), &err);
+            expm1_split(phi, err, &e, &e_lo);
+            commit_split(s, e, e_lo);
+        }
         break;
     case VSR_ATT_CONING3:
-        if (s->n_dth < 2) { s->dth[s->n_dth++] = d; break; }
-        commit(s, vsr_rotvec_expm1(coning3(s->dth[0], s->dth[1], d)));
+        if (s->n_dth < 2) { hold(s, d, lo, dur); break; }
         s->n_dth = 0;
+        {
+            if (!precise) {                                 /* the hot path */
+                commit(s, vsr_rotvec_expm1(coning3_equal(s->dth[0], s->dth[1], d)));
+                break;
+            }
+            float k[3];
+            coning3_weights(s->dth_dur[0], s->dth_dur[1], dur, k);
+            vsr_vec3 a = s->dth[0], b = s->dth[1];
+            vsr_vec3 err = vsr_vec3_add(vsr_vec3_add(s->dth_lo[0], s->dth_lo[1]), lo);
+            vsr_vec3 phi = vsum(vsum(a, b, &err), d, &err);
+            vsr_vec3 cr = vsr_vec3_scale(vsr_vec3_cross(a, b), k[0]);
+            cr = vmad(cr, vsr_vec3_cross(a, d), k[1]);
+            cr = vmad(cr, vsr_vec3_cross(b, d), k[2]);
+            phi = vsum(phi, cr, &err);
+            expm1_split(phi, err, &e, &e_lo);
+            commit_split(s, e, e_lo);
+        }
         break;
     default:   /* VSR_ATT_EXACT */
-        commit(s, vsr_rotvec_expm1(d));
+        if (!precise) { commit(s, vsr_rotvec_expm1(d)); break; }
+        expm1_split(d, lo, &e, &e_lo);
+        commit_split(s, e, e_lo);
         break;
     }
     s->phi_pend = open_phi(s);
@@ -178,14 +313,13 @@ static void push_rate(vsr_att *s, vsr_vec3 w, float dt)
 
 static inline bool ratio_ok(float ratio) { return ratio >= 1.0f / RECON_RATIO && ratio <= RECON_RATIO; }
 
-/* Integral over [t_b, t_c] (length h) of the polynomial through the rate
+/* Mean rate over [t_b, t_c] (length h) of the polynomial through the rate
  * samples b, c and, when given, a (p h before b) and d (r h after c): the
  * trapezoid plus divided-difference corrections (Newton form in units of h),
- * written with differences so that a constant rate gives exactly w h.
- * Uniform spacing: h/24 (-a + 13 b + 13 c - d); without a or d the quadratic
- * h/12 (5 b + 8 c - d) or h/12 (-a + 8 b + 5 c). */
-static vsr_vec3 interval_integral(const vsr_vec3 *a, vsr_vec3 b, vsr_vec3 c, const vsr_vec3 *d,
-                                  float h, float p, float r)
+ * written with differences so that a constant rate gives exactly w.
+ * Times h, uniform spacing: h/24 (-a + 13 b + 13 c - d); without a or d the
+ * quadratic h/12 (5 b + 8 c - d) or h/12 (-a + 8 b + 5 c). */
+static vsr_vec3 interval_mean(const vsr_vec3 *a, vsr_vec3 b, vsr_vec3 c, const vsr_vec3 *d, float p, float r)
 {
     vsr_vec3 d1bc = vsr_vec3_sub(c, b);
     vsr_vec3 in = vsr_vec3_scale(vsr_vec3_add(b, c), 0.5f);
@@ -200,40 +334,43 @@ static vsr_vec3 interval_integral(const vsr_vec3 *a, vsr_vec3 b, vsr_vec3 c, con
     } else if (d) {
         in = vmad(in, d2bcd, -1.0f / 6.0f);
     }
-    return vsr_vec3_scale(in, h);
+    return in;
 }
 
-/* The increment of the newest interval [t[k-1], t[k]] from what is known now
+/* mean h = hi + lo exactly (fmaf gives the product's rounding error). */
+static inline vsr_vec3 times_split(vsr_vec3 mean, float h, vsr_vec3 *lo)
+{
+    vsr_vec3 hi = vsr_vec3_scale(mean, h);
+    *lo = v3(fmaf(mean.x, h, -hi.x), fmaf(mean.y, h, -hi.y), fmaf(mean.z, h, -hi.z));
+    return hi;
+}
+
+/* Mean rate over the newest interval [t[k-1], t[k]] from what is known now
  * (quadratic through three samples; trapezoid with two). */
-static vsr_vec3 newest_interval(const vsr_att *s)
+static vsr_vec3 newest_mean(const vsr_att *s)
 {
     const vsr_vec3 *w = s->w_hist;
-    float h = s->dt_hist[2];
     if (s->n_rate >= 3u) {
-        float p = s->dt_hist[1] / h;
-        if (ratio_ok(p)) return interval_integral(&w[1], w[2], w[3], NULL, h, p, 1.0f);
+        float p = s->dt_hist[1] / s->dt_hist[2];
+        if (ratio_ok(p)) return interval_mean(&w[1], w[2], w[3], NULL, p, 1.0f);
     }
-    return interval_integral(NULL, w[2], w[3], NULL, h, 1.0f, 1.0f);
+    return interval_mean(NULL, w[2], w[3], NULL, 1.0f, 1.0f);
 }
 
-/* RECON_CUBIC after the newest sample: the now final increment of
- * [t[k-2], t[k-1]] (cubic through samples k-3..k), or nothing yet. */
-static bool cubic_final(const vsr_att *s, vsr_vec3 *out)
+/* RECON_CUBIC, n_rate >= 3: mean rate over [t[k-2], t[k-1]], now final
+ * (cubic through samples k-3..k; quadratic at the start or next to a gap). */
+static vsr_vec3 cubic_final_mean(const vsr_att *s)
 {
     const vsr_vec3 *w = s->w_hist;
-    if (s->n_rate < 3u) return false;
     float h = s->dt_hist[1];
-    float r = s->dt_hist[2] / h;
+    float r = s->dt_hist[2] / h, p = 1.0f;
     const vsr_vec3 *d = ratio_ok(r) ? &w[3] : NULL;
     const vsr_vec3 *a = NULL;
-    float p = 1.0f;
     if (s->n_rate >= 4u) {
         p = s->dt_hist[0] / h;
         if (ratio_ok(p)) a = &w[0];
     }
-    if (!d) r = 1.0f;
-    *out = interval_integral(a, w[1], w[2], d, h, p, r);
-    return true;
+    return interval_mean(a, w[1], w[2], d, a ? p : 1.0f, d ? r : 1.0f);
 }
 
 /* Composition of two rotation vectors to second order, a then b:
@@ -245,21 +382,48 @@ static inline vsr_vec3 compose2(vsr_vec3 a, vsr_vec3 b)
 static void end_rate_input(vsr_att *s)
 {
     if (s->recon == VSR_ATT_RECON_CUBIC && s->n_rate >= 2u &&
-        s->method != VSR_ATT_EULER && s->method != VSR_ATT_RK4)
-        feed(s, newest_interval(s));
+        s->method != VSR_ATT_EULER && s->method != VSR_ATT_RK4) {
+        vsr_vec3 lo, d = times_split(newest_mean(s), s->dt_hist[2], &lo);
+        feed(s, d, lo, s->dt_hist[2]);
+    }
     s->n_rate = 0;
 }
 
 /* --- public entry points --------------------------------------------------- */
 
-void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta)
+static bool take_dtheta(vsr_att *s, vsr_vec3 dtheta)
 {
     float n2 = vsr_vec3_dot(dtheta, dtheta);
-    if (!(n2 <= MAX_STEP2)) { s->rejected++; return; }   /* NaN, Inf, overflow, too large */
+    if (!(n2 <= MAX_STEP2)) { s->rejected++; return false; }   /* NaN, Inf, overflow, too large */
     if (s->input == INPUT_RATE) end_rate_input(s);
     s->input = INPUT_DTHETA;
     s->accepted++;
-    feed(s, dtheta);
+    return true;
+}
+
+void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta)
+{
+    if (!take_dtheta(s, dtheta)) return;
+    if (s->method == VSR_ATT_CONING2) {
+        /* The hot path (CAN FD delta-angles), kept straight: what feed does
+         * for CONING2 without durations. */
+        if (s->n_dth == 0) {
+            s->dth[0] = dtheta; s->dth_dur[0] = 0.0f; s->n_dth = 1;
+            s->phi_pend = dtheta; s->pend = 1;
+            return;
+        }
+        s->n_dth = 0; s->pend = 0;
+        acc_quat(s, vsr_quat_mul(s->q_hi, vsr_rotvec_expm1(coning2(s->dth[0], dtheta, 2.0f / 3.0f))));
+        if (++s->since_renorm >= VSR_ATT_RENORM_EVERY) renormalize(s);
+        return;
+    }
+    feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+}
+
+void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt)
+{
+    if (!(dt > 0.0f && dt <= FLT_MAX)) { s->rejected++; return; }
+    if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), dt);
 }
 
 void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
@@ -268,15 +432,18 @@ void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
     if (!(dt > 0.0f && dt <= FLT_MAX) || !(n2 * dt * dt <= MAX_STEP2)) { s->rejected++; return; }
     s->input = INPUT_RATE;
     s->accepted++;
-    vsr_vec3 w_prev = s->n_rate ? s->w_hist[3] : omega_b;   /* constant before the first sample */
+    vsr_vec3 w_prev = s->w_hist[3], lo;
     push_rate(s, omega_b, dt);
+    if (s->n_rate == 1u) return;                 /* the first sample starts the clock */
     switch (s->method) {
-    case VSR_ATT_EULER:
-        feed(s, vsr_vec3_scale(omega_b, dt));
+    case VSR_ATT_EULER: {
+        vsr_vec3 d = times_split(omega_b, dt, &lo);
+        feed(s, d, lo, dt);
         return;
+    }
     case VSR_ATT_RK4:
-        /* One step per sample, rate linear between the two samples. Any open
-         * two-sample delta-angle interval is closed first (mixed input). */
+        /* One step per sample, the rate linear between the two samples. An
+         * open two-sample interval (mixed input) is closed first. */
         if (s->n_dth) { commit(s, vsr_rotvec_expm1(s->dth[0])); s->n_dth = 0; }
         commit(s, rk4_increment(vsr_vec3_scale(w_prev, dt),
                                 vsr_vec3_scale(vsr_vec3_add(w_prev, omega_b), 0.5f * dt),
@@ -286,15 +453,17 @@ void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
     default:
         break;
     }
-    if (s->recon == VSR_ATT_RECON_TRAPEZOID || s->n_rate == 1u) {
-        /* The first interval: rate constant before the first sample. */
-        feed(s, s->n_rate == 1u ? vsr_vec3_scale(omega_b, dt) : interval_integral(NULL, w_prev, omega_b, NULL, dt, 1.0f, 1.0f));
+    if (s->recon == VSR_ATT_RECON_TRAPEZOID) {
+        vsr_vec3 d = times_split(interval_mean(NULL, w_prev, omega_b, NULL, 1.0f, 1.0f), dt, &lo);
+        feed(s, d, lo, dt);
         return;
     }
-    vsr_vec3 fin;
-    if (cubic_final(s, &fin)) feed(s, fin);
+    if (s->n_rate >= 3u) {
+        vsr_vec3 d = times_split(cubic_final_mean(s), s->dt_hist[1], &lo);
+        feed(s, d, lo, s->dt_hist[1]);
+    }
     /* Provisional newest interval: propagated by vsr_att_get, never committed. */
-    s->phi_pend = compose2(open_phi(s), newest_interval(s));
+    s->phi_pend = compose2(open_phi(s), vsr_vec3_scale(newest_mean(s), dt));
     s->pend = 1;
 }
 

@@ -33,10 +33,11 @@ typedef enum {
 typedef enum {
     /* Default. Integral of the cubic through four rate samples,
      * h/24 (-w[k-1] + 13 w[k] + 13 w[k+1] - w[k+2]) at uniform spacing, the
-     * exact non-uniform weights under jitter. The increment of [t[k-1], t[k]]
-     * is final one sample later; until then vsr_att_get propagates over it
-     * with the quadratic through the last three samples (h/12 (-w + 8 w + 5 w)),
-     * so it has no latency, and that provisional part is never accumulated. */
+     * exact non-uniform weights under jitter. The increment of [t[k], t[k+1]]
+     * is final one sample later (after w[k+2]); until then vsr_att_get
+     * propagates over it with the quadratic through the last three samples,
+     * h/12 (-w[k-1] + 8 w[k] + 5 w[k+1]), so it shows no latency, and that
+     * provisional part is never accumulated. */
     VSR_ATT_RECON_CUBIC,
     /* (w[k-1] + w[k]) dt / 2, final at once: no latency, but limits coning
      * drift to about a^2 W (W h)^2 / 12 whatever correction follows. */
@@ -52,6 +53,8 @@ typedef enum {
 typedef struct {
     vsr_quat q_hi, q_lo;      /* committed q_nb = q_hi + q_lo */
     vsr_vec3 dth[2];          /* increments of the open CONING2/3, RK4 interval */
+    vsr_vec3 dth_lo[2];       /* their low parts (rate input) */
+    float    dth_dur[2];      /* their durations, s (rate input; 0: delta-angle input) */
     vsr_vec3 phi_pend;        /* body rotation vector from the committed q_nb to the last sample */
     vsr_vec3 w_hist[4];       /* rate samples, newest last */
     float    dt_hist[3];      /* their spacings, newest last */
@@ -62,30 +65,39 @@ typedef struct {
     uint8_t  method, recon, n_dth, pend, q0_ok, input;
 } vsr_att;
 
-/* Start from q0 = q_nb at the time of the first sample's interval start.
- * q0 is normalised; a zero or non-finite q0 gives the identity (then
- * vsr_att_q0_valid returns false). An unknown method behaves as EXACT.
- * Rate reconstruction: VSR_ATT_RECON_CUBIC. */
+/* Start from q0 = q_nb at the start of the first delta-angle sample, or at
+ * the time of the first rate sample. q0 is normalised; a zero or non-finite
+ * q0 gives the identity (then vsr_att_q0_valid returns false). An unknown
+ * method behaves as EXACT. Rate reconstruction: VSR_ATT_RECON_CUBIC. */
 void vsr_att_init(vsr_att *s, vsr_quat q0, vsr_att_method method);
 /* As vsr_att_init with a chosen rate reconstruction for vsr_att_add_rate. */
 void vsr_att_init_recon(vsr_att *s, vsr_quat q0, vsr_att_method method, vsr_att_recon recon);
 
 /* One delta-angle sample, rad, body frame (the integral of omega_b over the
- * sample). EULER: q += ½ q⊗Δθ, renormalised. EXACT: q ⊗ Q(Δθ). RK4: one
- * step over two samples with the linear rate that reproduces both increments
- * (k-values from 3Δθ1-Δθ2, Δθ1+Δθ2, 3Δθ2-Δθ1). CONING2/3: the two- and three-
- * sample rotation vectors of CONING.md every 2 or 3 samples. After a rate
- * sample, a delta-angle sample first commits the pending rate interval and
- * restarts the rate history. */
+ * sample), all samples of equal duration. EULER: q += ½ q⊗Δθ, renormalised.
+ * EXACT: q ⊗ Q(Δθ). RK4: one step over two samples on the linear rate that
+ * reproduces both increments (k-values from 3Δθ1-Δθ2, Δθ1+Δθ2, 3Δθ2-Δθ1).
+ * CONING2/3: the two- and three-sample rotation vectors of CONING.md every 2
+ * or 3 samples. This path has no division and no trig below 0.3 rad. After
+ * rate samples, the pending rate interval is committed first and the rate
+ * history restarts. */
 void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta);
 
+/* As vsr_att_add_dtheta for an increment over dt seconds (dt finite, > 0):
+ * for integration intervals that jitter. CONING2 then uses T^2/(6 h1 h2) for
+ * the 2/3, CONING3 the jitter-aware weights (see src/att.c), RK4 the linear
+ * rate of unequal samples; the rounding of the update is compensated as on
+ * the rate path. Costs a few divisions per update. */
+void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt);
+
 /* One rate sample omega_b (rad/s, body) measured at t[k], dt = t[k] - t[k-1]
- * (s) the time since the previous sample (for the first sample: since the
- * attitude given at init; before it the rate is taken as constant). Any
- * positive dt works (jitter, bridged gaps; a spacing ratio beyond 8 between
- * neighbours drops the cubic to lower order there). EULER: q += ½ q⊗ω[k] dt.
- * RK4: one step per sample, rate linear between ω[k-1] and ω[k]. EXACT,
- * CONING2/3: increments reconstructed as chosen at init (vsr_att_recon). */
+ * (s) the time since the previous sample. The first rate sample after init
+ * (or after delta-angle samples) starts the clock: q0 is the attitude at its
+ * time and its dt is only checked. Any positive dt works (jitter, bridged
+ * gaps; a spacing ratio beyond 8 between neighbours drops the cubic to lower
+ * order there). EULER: q += ½ q⊗ω[k] dt. RK4: one step per sample, rate
+ * linear between ω[k-1] and ω[k]. EXACT, CONING2/3: increments reconstructed
+ * as chosen at init (vsr_att_recon), coning weights from the actual dt. */
 void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt);
 
 /* q_nb at the time of the last accepted sample (w >= 0 not enforced; unit to
