@@ -1,0 +1,746 @@
+/* The CAN IMU codec and the sample assembler (CAN_PROTOCOL.md): byte layout,
+ * round trips within half an LSB, every saturation/NaN corner, every decoder
+ * error, and the assembler's reject classes counted exactly, with
+ * interleaving, reordering, loss, late MAG and random garbage. */
+#include "vt.h"
+#include "versor/can_imu.h"
+#include "versor/vec3.h"
+
+#define PI_D 3.14159265358979323846
+
+static vsr_vec3 v3(float x, float y, float z) { vsr_vec3 v; v.x = x; v.y = y; v.z = z; return v; }
+static float comp(vsr_vec3 v, int i) { return i == 0 ? v.x : (i == 1 ? v.y : v.z); }
+static float urand(vt_rng *r, double lo, double hi) { return (float)vt_rng_uniform(r, lo, hi); }
+static vsr_vec3 vrand(vt_rng *r, double a) { return v3(urand(r, -a, a), urand(r, -a, a), urand(r, -a, a)); }
+
+/* Accounting invariant of vsr_can_asm_stats. */
+static bool balanced(const vsr_can_asm_stats *st)
+{
+    return st->frames_rx == st->frames_used + vsr_can_asm_rejected(st) + st->frames_pending;
+}
+
+static vsr_imu_sample rate_sample(uint32_t seq, vt_rng *r)
+{
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_RATE);
+    s.seq = seq;
+    s.counter = (uint8_t)(seq % 15u);
+    s.time_us = 5000u + 1000u * (uint64_t)seq;
+    s.gyro_b = vrand(r, 30.0);
+    s.accel_b = vrand(r, 150.0);
+    return s;
+}
+
+static vsr_imu_sample delta_sample(uint32_t seq, vt_rng *r)
+{
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    s.seq = seq;
+    s.counter = (uint8_t)(seq & 0xFFu);
+    s.time_us = 0x123456789ull + 500u * (uint64_t)seq;
+    s.dtheta_b = vrand(r, 2.0);
+    s.dvel_b = vrand(r, 200.0);
+    s.has_temp = true;
+    s.temp_c = urand(r, -40.0, 85.0);
+    return s;
+}
+
+/* ---- constants, layout ------------------------------------------------ */
+
+static void scaling_constants(void)
+{
+    /* Within half a float ulp of the double values. */
+    VT_NEAR(VSR_CAN_GYRO_LSB, 2000.0 * PI_D / 180.0 / 32767.0, 6e-8 * VSR_CAN_GYRO_LSB);
+    VT_NEAR(VSR_CAN_ACCEL_LSB, 16.0 * 9.80665 / 32767.0, 6e-8 * VSR_CAN_ACCEL_LSB);
+    VT_NEAR(VSR_CAN_MAG_LSB, 0.01, 1e-9);
+    VT_NEAR(VSR_CAN_DTHETA_LSB, 1e-9, 1e-16);
+    VT_NEAR(VSR_CAN_DVEL_LSB, 1e-7, 1e-14);
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(ids.classic_base == 0x080 && ids.fd_id == 0x0C0 && vsr_can_ids_ok(&ids));
+    ids.fd_id = 0x083;
+    VT_CHECK(!vsr_can_ids_ok(&ids));
+    ids.fd_id = 0x800;
+    VT_CHECK(!vsr_can_ids_ok(&ids));
+    ids.fd_id = 0x0C0; ids.classic_base = 0x7FD;
+    VT_CHECK(!vsr_can_ids_ok(&ids));
+    VT_CHECK(vsr_can_counter_next(VSR_IMU_RATE, 14) == 0 && vsr_can_counter_next(VSR_IMU_RATE, 3) == 4);
+    VT_CHECK(vsr_can_counter_next(VSR_IMU_DELTA, 255) == 0 && vsr_can_counter_next(VSR_IMU_DELTA, 14) == 15);
+}
+
+/* The bytes on the wire for a known sample, against CAN_PROTOCOL.md's table. */
+static void classic_layout(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_RATE);
+    s.time_us = 0x1122334455667788ull;   /* only the low 32 bits go out */
+    s.seq = 0x0001ABCDu;                 /* only the low 16 */
+    s.counter = 20;                      /* 20 % 15 = 5 */
+    s.flags = VSR_IMU_F_FAULT;
+    s.gyro_b = v3(1.0f * VSR_CAN_GYRO_LSB, -2.0f * VSR_CAN_GYRO_LSB, 300.0f * VSR_CAN_GYRO_LSB);
+    s.accel_b = v3(-32767.0f * VSR_CAN_ACCEL_LSB, 0.0f, 256.0f * VSR_CAN_ACCEL_LSB);
+    s.has_mag = true;
+    s.mag_b = v3(0.01f, -0.02f, 655.35f);
+    vsr_can_frame f[4];
+    VT_CHECK(vsr_can_encode_classic(&ids, &s, f) == 4);
+    static const uint8_t time6[7] = {0x88, 0x77, 0x66, 0x55, 0xCD, 0xAB, 0x05 | ((VSR_IMU_F_FAULT | VSR_IMU_F_MAG) << 4)};
+    static const uint8_t gyro6[7] = {0x01, 0x00, 0xFE, 0xFF, 0x2C, 0x01, 0x85};
+    static const uint8_t acc6[7] = {0x01, 0x80, 0x00, 0x00, 0x00, 0x01, 0x85};
+    static const uint8_t mag6[7] = {0x01, 0x00, 0xFE, 0xFF, 0xFF, 0x7F, 0xC5}; /* 65535 > 32767: z clipped */
+    const uint8_t *want[4] = {time6, gyro6, acc6, mag6};
+    int bad = 0;
+    for (int k = 0; k < 4; k++) {
+        VT_CHECK(f[k].id == 0x080u + (uint32_t)k && f[k].len == 8 && f[k].flags == 0);
+        for (int i = 0; i < 7; i++) if (f[k].data[i] != want[k][i]) bad++;
+        uint8_t crcin[9] = {(uint8_t)f[k].id, 0x00};
+        for (int i = 0; i < 7; i++) crcin[2 + i] = f[k].data[i];
+        VT_CHECK(f[k].data[7] == vsr_crc8h2f(crcin, 9));
+    }
+    VT_CHECK(bad == 0);
+}
+
+static void fd_layout(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    s.counter = 0xA5;
+    s.seq = 0xDEADBEEFu;
+    s.time_us = 0x0102030405060708ull;
+    s.dtheta_b = v3(1e-9f, -1e-9f, 0.0f);
+    s.dvel_b = v3(0.0f, 1e-7f * 256.0f, -1e-7f * 65536.0f);
+    s.has_temp = true;
+    s.temp_c = -0.01f;
+    vsr_can_frame f;
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(f.id == 0x0C0 && f.len == 48 && (f.flags & VSR_CAN_FLAG_FD));
+    static const uint8_t want[48] = {
+        0, 0, 0xA5, 0x30, 0xEF, 0xBE, 0xAD, 0xDE, 0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01,
+        0x01, 0, 0, 0, 0xFF, 0xFF, 0xFF, 0xFF, 0, 0, 0, 0,
+        0, 0, 0, 0, 0x00, 0x01, 0, 0, 0x00, 0x00, 0xFF, 0xFF,
+        0x00, 0x80, 0x00, 0x80, 0x00, 0x80, 0xFF, 0xFF};
+    int bad = 0;
+    for (int i = 2; i < 48; i++) if (f.data[i] != want[i]) bad++;
+    VT_CHECK(bad == 0);
+    uint8_t crcin[48] = {0xC0, 0x00};
+    for (int i = 2; i < 48; i++) crcin[i] = f.data[i];
+    uint16_t crc = vsr_crc16_ccitt(crcin, 48);
+    VT_CHECK(f.data[0] == (crc & 0xFF) && f.data[1] == (crc >> 8));
+}
+
+/* ---- round trips ------------------------------------------------------ */
+
+static void classic_round_trip(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vt_rng r = vt_rng_make(77);
+    double worst[3] = {0, 0, 0};
+    int bad = 0;
+    for (int t = 0; t < 2000; t++) {
+        vsr_imu_sample s = rate_sample((uint32_t)vt_rng_u64(&r), &r);
+        s.time_us = vt_rng_u64(&r);
+        s.flags = (uint8_t)(vt_rng_u64(&r) & 0x0Eu);
+        s.has_mag = (t % 3) == 0;
+        s.mag_b = vrand(&r, 300.0);
+        vsr_can_frame f[4];
+        size_t n = vsr_can_encode_classic(&ids, &s, f);
+        if (n != (s.has_mag ? 4u : 3u)) { bad++; continue; }
+        for (size_t k = 0; k < n; k++) {
+            vsr_can_msg m;
+            if (vsr_can_decode(&ids, &f[k], &m) != VSR_CAN_OK || m.type != k || m.counter != s.counter) { bad++; continue; }
+            if (k == 0) {
+                unsigned fl = s.flags | (s.has_mag ? VSR_IMU_F_MAG : 0u);
+                if (m.time_us != (uint32_t)s.time_us || m.seq != (uint16_t)s.seq || m.flags != fl) bad++;
+                continue;
+            }
+            vsr_vec3 in = k == 1 ? s.gyro_b : (k == 2 ? s.accel_b : s.mag_b);
+            double lsb = k == 1 ? VSR_CAN_GYRO_LSB : (k == 2 ? VSR_CAN_ACCEL_LSB : VSR_CAN_MAG_LSB);
+            if (!m.valid || m.clip != 0) bad++;
+            for (int i = 0; i < 3; i++) {
+                double e = (fabs((double)comp(m.v, i) - (double)comp(in, i)) - 3e-7 * fabs((double)comp(in, i))) / lsb;
+                if (e > worst[k - 1]) worst[k - 1] = e;
+            }
+        }
+    }
+    VT_CHECK(bad == 0);
+    VT_LE(worst[0], 0.5);
+    VT_LE(worst[1], 0.5);
+    VT_LE(worst[2], 0.5);
+}
+
+static void fd_round_trip(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vt_rng r = vt_rng_make(78);
+    double worst_th = 0, worst_dv = 0, worst_mag = 0, worst_t = 0;
+    int bad = 0;
+    for (int t = 0; t < 2000; t++) {
+        vsr_imu_sample s = delta_sample((uint32_t)vt_rng_u64(&r), &r);
+        s.time_us = vt_rng_u64(&r);
+        s.counter = (uint8_t)vt_rng_u64(&r);
+        s.flags = (uint8_t)(vt_rng_u64(&r) & 0x0Eu);
+        s.has_mag = (t % 2) == 0;
+        s.mag_b = vrand(&r, 320.0);
+        vsr_can_frame f;
+        vsr_can_encode_fd(&ids, &s, &f);
+        vsr_can_msg m;
+        if (vsr_can_decode(&ids, &f, &m) != VSR_CAN_OK || m.type != VSR_CAN_MSG_FD) { bad++; continue; }
+        const vsr_imu_sample *d = &m.fd;
+        unsigned wantv = VSR_IMU_VALID_GYRO | VSR_IMU_VALID_ACCEL | (s.has_mag ? VSR_IMU_VALID_MAG : 0u);
+        unsigned wantf = s.flags | (s.has_mag ? VSR_IMU_F_MAG : 0u);
+        if (d->kind != VSR_IMU_DELTA || d->time_us != s.time_us || d->seq != s.seq || d->counter != s.counter ||
+            d->flags != wantf || d->valid != wantv || d->clip != 0 || d->has_mag != s.has_mag || !d->has_temp) bad++;
+        for (int i = 0; i < 3; i++) {
+            /* Half an LSB plus the float roundings of the scale, the int -> float
+             * conversion and the products (5 x 2^-24 relative): float's 24 bits
+             * limit the FD resolution above 2^24 LSB. */
+            double eth = fabs((double)comp(d->dtheta_b, i) - (double)comp(s.dtheta_b, i)) -
+                         3e-7 * fabs((double)comp(s.dtheta_b, i));
+            double edv = fabs((double)comp(d->dvel_b, i) - (double)comp(s.dvel_b, i)) -
+                         3e-7 * fabs((double)comp(s.dvel_b, i));
+            if (eth / 1e-9 > worst_th) worst_th = eth / 1e-9;
+            if (edv / 1e-7 > worst_dv) worst_dv = edv / 1e-7;
+            if (s.has_mag) {
+                double em = (fabs((double)comp(d->mag_b, i) - (double)comp(s.mag_b, i)) - 3e-7 * fabs((double)comp(s.mag_b, i))) / 0.01;
+                if (em > worst_mag) worst_mag = em;
+            }
+        }
+        double et = (fabs((double)d->temp_c - (double)s.temp_c) - 3e-7 * fabs((double)s.temp_c)) / 0.01;
+        if (et > worst_t) worst_t = et;
+    }
+    VT_CHECK(bad == 0);
+    VT_LE(worst_th, 0.5);
+    VT_LE(worst_dv, 0.5);
+    VT_LE(worst_mag, 0.5);
+    VT_LE(worst_t, 0.5);
+}
+
+/* ---- saturation, NaN, rounding corners -------------------------------- */
+
+static int16_t gyro_raw(const vsr_can_frame *f, int i)
+{
+    return (int16_t)(f->data[2 * i] | (f->data[2 * i + 1] << 8));
+}
+
+static void classic_corners(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_RATE);
+    vsr_can_frame f[4];
+    vsr_can_msg m;
+    float fs = 32767.0f * VSR_CAN_GYRO_LSB;
+
+    /* Exactly full scale: +-32767, not clipped. */
+    s.gyro_b = v3(fs, -fs, 0.0f);
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(gyro_raw(&f[1], 0) == 32767 && gyro_raw(&f[1], 1) == -32767 && gyro_raw(&f[1], 2) == 0);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.clip == 0 && m.valid);
+
+    /* Beyond full scale and infinities: saturate, clip bit per axis. */
+    s.gyro_b = v3(fs * 1.001f, -INFINITY, 1e30f);
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(gyro_raw(&f[1], 0) == 32767 && gyro_raw(&f[1], 1) == -32767 && gyro_raw(&f[1], 2) == 32767);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.clip == 7 && m.valid);
+    s.gyro_b = v3(0.0f, -fs * 2.0f, 0.0f);
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.clip == 2 && m.raw[1] == -32767);
+
+    /* NaN: that axis 0, the frame's valid bit clear, no clip. */
+    s.gyro_b = v3(1.0f, NAN, -1.0f);
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && !m.valid && m.clip == 0 && m.raw[1] == 0);
+    VT_CHECK(m.raw[0] == 939 && m.raw[2] == -939);       /* 1 rad/s = 938.7 LSB */
+    VT_CHECK(vsr_can_decode(&ids, &f[2], &m) == VSR_CAN_OK && m.valid);   /* ACCEL unaffected */
+
+    /* Rounding to nearest, half an LSB either side of the boundary. */
+    float lsb = VSR_CAN_GYRO_LSB;
+    s.gyro_b = v3(0.49f * lsb, 0.51f * lsb, -0.51f * lsb);
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(gyro_raw(&f[1], 0) == 0 && gyro_raw(&f[1], 1) == 1 && gyro_raw(&f[1], 2) == -1);
+    s.gyro_b = v3(1000.49f * lsb, -1000.51f * lsb, 32766.6f * lsb);
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(gyro_raw(&f[1], 0) == 1000 && gyro_raw(&f[1], 1) == -1001 && gyro_raw(&f[1], 2) == 32767);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.clip == 0);
+
+    /* Input valid bit clear and input clip bits are sent as given. */
+    s = vsr_imu_sample_default(VSR_IMU_RATE);
+    s.valid = VSR_IMU_VALID_GYRO;
+    s.clip = 0x010;   /* accel y */
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(vsr_can_decode(&ids, &f[2], &m) == VSR_CAN_OK && !m.valid && m.clip == 2);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.valid && m.clip == 0);
+
+    /* -32768 is never sent but decodes as itself. */
+    f[1].data[0] = 0x00; f[1].data[1] = 0x80;
+    vsr_can_seal(&f[1]);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.raw[0] == -32768);
+    VT_NEAR(m.v.x, -32768.0 * (2000.0 * PI_D / 180.0 / 32767.0), 1e-5);
+
+    /* Accel full scale is 16 g. */
+    s = vsr_imu_sample_default(VSR_IMU_RATE);
+    s.accel_b = v3(16.0f * 9.80665f, -16.0f * 9.80665f, 8.0f * 9.80665f);
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(vsr_can_decode(&ids, &f[2], &m) == VSR_CAN_OK && m.raw[0] == 32767 && m.raw[1] == -32767 &&
+             (m.raw[2] == 16383 || m.raw[2] == 16384) && m.clip == 0);
+}
+
+static void fd_corners(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    vsr_can_frame f;
+    vsr_can_msg m;
+
+    /* int32 saturation: 2.147483647 rad is the largest delta-angle. */
+    s.dtheta_b = v3(2.2f, -2.2f, 2.0f);
+    s.dvel_b = v3(INFINITY, -300.0f, 1.0f);
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK);
+    VT_NEAR(m.fd.dtheta_b.x, 2.147483647, 1e-6);
+    VT_NEAR(m.fd.dtheta_b.y, -2.147483647, 1e-6);
+    VT_NEAR(m.fd.dtheta_b.z, 2.0, 1e-6);
+    VT_NEAR(m.fd.dvel_b.x, 214.7483647, 1e-4);
+    VT_NEAR(m.fd.dvel_b.y, -214.7483647, 1e-4);
+    VT_CHECK(m.fd.clip == (VSR_IMU_CLIP_GYRO | VSR_IMU_CLIP_ACCEL));
+    VT_CHECK(m.fd.valid == (VSR_IMU_VALID_GYRO | VSR_IMU_VALID_ACCEL));
+    VT_CHECK(f.data[16] == 0xFF && f.data[17] == 0xFF && f.data[18] == 0xFF && f.data[19] == 0x7F);
+    VT_CHECK(f.data[20] == 0x01 && f.data[23] == 0x80);   /* -2147483647, never INT32_MIN */
+
+    /* NaN: 0, the vector's valid bit clear; NaN mag -> "none". */
+    s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    s.dtheta_b = v3(0.001f, NAN, 0.0f);
+    s.has_mag = true;
+    s.mag_b = v3(10.0f, NAN, 3.0f);
+    s.has_temp = true;
+    s.temp_c = NAN;
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK);
+    VT_CHECK(m.fd.valid == VSR_IMU_VALID_ACCEL && !m.fd.has_mag && !m.fd.has_temp && m.fd.clip == 0);
+    VT_NEAR(m.fd.dtheta_b.x, 0.001, 1e-9);
+    VT_CHECK(m.fd.dtheta_b.y == 0.0f && (m.fd.flags & VSR_IMU_F_MAG) == 0);
+
+    /* Mag and temperature int16 corners, and 0x8000 on one axis = none. */
+    s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    s.has_mag = true;
+    s.mag_b = v3(327.67f, -327.67f, 400.0f);
+    s.has_temp = true;
+    s.temp_c = 327.67f;
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK && m.fd.has_mag);
+    VT_NEAR(m.fd.mag_b.x, 327.67, 1e-4);
+    VT_NEAR(m.fd.mag_b.y, -327.67, 1e-4);
+    VT_NEAR(m.fd.mag_b.z, 327.67, 1e-4);
+    VT_NEAR(m.fd.temp_c, 327.67, 1e-4);
+    f.data[42] = 0x00; f.data[43] = 0x80;
+    vsr_can_seal(&f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK && !m.fd.has_mag && !(m.fd.valid & VSR_IMU_VALID_MAG));
+}
+
+/* ---- decoder errors --------------------------------------------------- */
+
+static void decoder_errors(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vt_rng r = vt_rng_make(5);
+    vsr_imu_sample s = rate_sample(7, &r);
+    vsr_can_frame good[4], f;
+    vsr_can_msg m;
+    vsr_can_encode_classic(&ids, &s, good);
+
+    f = good[0]; f.flags |= VSR_CAN_FLAG_ERR;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_ERRFRAME);
+    f = good[0]; f.flags |= VSR_CAN_FLAG_RTR;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_RTR);
+    f = good[0]; f.flags |= VSR_CAN_FLAG_EFF;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_UNKNOWN_ID);
+    f = good[0]; f.id = 0x084;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_UNKNOWN_ID);
+    f = good[0]; f.id = 0x07F;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_UNKNOWN_ID);
+    f = good[0]; f.id = 0x880;   /* beyond 11 bits without EFF */
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_UNKNOWN_ID);
+    f = good[0]; f.flags |= VSR_CAN_FLAG_FD;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_FORMAT);
+    static const uint8_t lens[] = {0, 1, 7, 9, 12, 48, 64, 65, 255};
+    int badlen = 0;
+    for (unsigned i = 0; i < sizeof lens; i++) {
+        f = good[1]; f.len = lens[i];
+        if (vsr_can_decode(&ids, &f, &m) != VSR_CAN_E_LENGTH) badlen++;
+    }
+    VT_CHECK(badlen == 0);
+
+    /* Every single-bit error in bytes 0-7 of every frame is caught by the CRC. */
+    int missed = 0;
+    for (int k = 0; k < 3; k++)
+        for (int bit = 0; bit < 64; bit++) {
+            f = good[k];
+            f.data[bit / 8] ^= (uint8_t)(1u << (bit % 8));
+            if (vsr_can_decode(&ids, &f, &m) != VSR_CAN_E_CRC) missed++;
+        }
+    VT_CHECK(missed == 0);
+    /* The identifier is inside the CRC: a GYRO payload under the ACCEL id fails. */
+    f = good[1]; f.id = 0x082;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_CRC);
+
+    /* Counter 15 with a correct CRC is malformed. */
+    f = good[2];
+    f.data[6] = (uint8_t)((f.data[6] & 0xF0u) | 0x0Fu);
+    vsr_can_seal(&f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_COUNTER);
+
+    /* FD: classic frame on the FD id, wrong lengths, CRC, identifier. */
+    vsr_imu_sample d = delta_sample(9, &r);
+    vsr_can_frame fd;
+    vsr_can_encode_fd(&ids, &d, &fd);
+    VT_CHECK(vsr_can_decode(&ids, &fd, &m) == VSR_CAN_OK);
+    f = fd; f.flags = 0;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_FORMAT);
+    f = fd; f.len = 64;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_LENGTH);
+    f = fd; f.len = 8;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_E_LENGTH);
+    missed = 0;
+    for (int bit = 0; bit < 48 * 8; bit++) {
+        f = fd;
+        f.data[bit / 8] ^= (uint8_t)(1u << (bit % 8));
+        if (vsr_can_decode(&ids, &f, &m) != VSR_CAN_E_CRC) missed++;
+    }
+    VT_CHECK(missed == 0);
+    /* Bytes beyond 48 are not covered and do not matter. */
+    f = fd; f.data[50] = 0x55;
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK);
+
+    /* Other identifiers: the default ones become foreign. */
+    vsr_can_ids alt;
+    alt.classic_base = 0x300; alt.fd_id = 0x301 + 10;
+    VT_CHECK(vsr_can_ids_ok(&alt));
+    vsr_can_frame fa[4];
+    vsr_can_encode_classic(&alt, &s, fa);
+    VT_CHECK(fa[0].id == 0x300 && fa[2].id == 0x302);
+    VT_CHECK(vsr_can_decode(&alt, &fa[2], &m) == VSR_CAN_OK && m.type == VSR_CAN_MSG_ACCEL);
+    VT_CHECK(vsr_can_decode(&ids, &fa[2], &m) == VSR_CAN_E_UNKNOWN_ID);
+    VT_CHECK(vsr_can_decode(&alt, &good[0], &m) == VSR_CAN_E_UNKNOWN_ID);
+
+    int names = 0;
+    for (int e = VSR_CAN_OK; e <= VSR_CAN_E_DUPLICATE; e++)
+        if (vsr_can_result_name((vsr_can_result)e)[0] == '?') names++;
+    VT_CHECK(names == 0);
+}
+
+/* ---- assembler -------------------------------------------------------- */
+
+static vsr_can_asm A;   /* static: the same on a small target stack */
+
+static bool same_rate_sample(const vsr_imu_sample *a, const vsr_imu_sample *b)
+{
+    bool ok = a->seq == (b->seq & 0xFFFFu) && a->time_us == (b->time_us & 0xFFFFFFFFu) && a->counter == b->counter;
+    for (int i = 0; i < 3; i++) {
+        ok = ok && fabsf(comp(a->gyro_b, i) - comp(b->gyro_b, i)) <= 0.51f * VSR_CAN_GYRO_LSB;
+        ok = ok && fabsf(comp(a->accel_b, i) - comp(b->accel_b, i)) <= 0.51f * VSR_CAN_ACCEL_LSB;
+    }
+    return ok;
+}
+
+static void asm_in_order(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_can_asm_config cfg = vsr_can_asm_config_default(VSR_IMU_RATE);
+    VT_CHECK(vsr_can_asm_init(&A, &cfg));
+    vt_rng r = vt_rng_make(11);
+    int bad = 0, got = 0, mags = 0;
+    uint32_t frames = 0;
+    for (uint32_t k = 0; k < 100; k++) {   /* counters wrap 14 -> 0 six times */
+        vsr_imu_sample s = rate_sample(k, &r);
+        s.has_mag = (k % 10) == 3;
+        s.mag_b = v3(20.0f, -5.0f, 40.0f);
+        vsr_can_frame f[4];
+        size_t n = vsr_can_encode_classic(&ids, &s, f);
+        for (size_t i = 0; i < n; i++) {
+            if (vsr_can_asm_push(&A, &f[i], 1000u * k + i) != VSR_CAN_OK) bad++;
+            frames++;
+            /* Completes at ACCEL (frame 2), never waits for MAG. */
+            if (vsr_can_asm_ready(&A) != (i == 2 ? 1u : 0u)) bad++;
+            vsr_imu_sample o;
+            if (vsr_can_asm_pop(&A, &o)) {
+                got++;
+                if (!same_rate_sample(&o, &s) || o.has_mag || o.valid != (VSR_IMU_VALID_GYRO | VSR_IMU_VALID_ACCEL)) bad++;
+                if (o.kind != VSR_IMU_RATE || o.clip != 0) bad++;
+            }
+        }
+        vsr_can_mag m;
+        if (vsr_can_asm_pop_mag(&A, &m)) {
+            mags++;
+            if (!s.has_mag || m.seq != k || !m.valid || fabsf(m.mag_b.z - 40.0f) > 0.01f) bad++;
+        }
+    }
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(bad == 0);
+    VT_CHECK(got == 100 && mags == 10);
+    VT_CHECK(st->frames_rx == frames && st->frames_used == frames && st->samples_ok == 100);
+    VT_CHECK(vsr_can_asm_rejected(st) == 0 && st->frames_pending == 0 && st->counter_jumps == 0);
+    VT_CHECK(st->mag_late == 10 && balanced(st));
+}
+
+/* Pushes one crafted frame and checks the result. */
+static int push_expect(vsr_can_frame f, uint64_t t, vsr_can_result want)
+{
+    vsr_can_result got = vsr_can_asm_push(&A, &f, t);
+    if (got != want) { printf("    push: got %s, want %s\n", vsr_can_result_name(got), vsr_can_result_name(want)); return 1; }
+    return 0;
+}
+
+static void asm_reject_classes(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    vt_rng r = vt_rng_make(12);
+    vsr_imu_sample s = rate_sample(40, &r);
+    vsr_can_frame g[4], f;
+    vsr_can_encode_classic(&ids, &s, g);
+    vsr_imu_sample d = delta_sample(3, &r);
+    vsr_can_frame fd;
+    vsr_can_encode_fd(&ids, &d, &fd);
+    int bad = 0;
+    uint64_t t = 100;
+
+    f = g[0]; f.flags = VSR_CAN_FLAG_ERR;                     bad += push_expect(f, t++, VSR_CAN_E_ERRFRAME);
+    f = g[0]; f.flags = VSR_CAN_FLAG_RTR; f.len = 0;          bad += push_expect(f, t++, VSR_CAN_E_RTR);
+    f = g[0]; f.flags = VSR_CAN_FLAG_RTR;                     bad += push_expect(f, t++, VSR_CAN_E_RTR);
+    for (int i = 0; i < 3; i++) { f = g[0]; f.id = 0x123u + (uint32_t)i; bad += push_expect(f, t++, VSR_CAN_E_UNKNOWN_ID); }
+    bad += push_expect(fd, t++, VSR_CAN_E_FORMAT);            /* a valid FD sample at a classic node */
+    f = g[1]; f.flags = VSR_CAN_FLAG_FD;                      bad += push_expect(f, t++, VSR_CAN_E_FORMAT);
+    f = g[1]; f.len = 6;                                      bad += push_expect(f, t++, VSR_CAN_E_LENGTH);
+    f = g[1]; f.data[3] ^= 0x10;                              bad += push_expect(f, t++, VSR_CAN_E_CRC);
+    f = g[2]; f.data[7] ^= 0x01;                              bad += push_expect(f, t++, VSR_CAN_E_CRC);
+    f = g[2]; f.data[6] |= 0x0F; vsr_can_seal(&f);            bad += push_expect(f, t++, VSR_CAN_E_COUNTER);
+    bad += push_expect(g[0], t++, VSR_CAN_OK);
+    bad += push_expect(g[0], t++, VSR_CAN_E_DUPLICATE);       /* TIME again, same seq */
+    bad += push_expect(g[1], t++, VSR_CAN_OK);
+    bad += push_expect(g[1], t++, VSR_CAN_E_DUPLICATE);       /* GYRO again */
+    bad += push_expect(g[2], t++, VSR_CAN_OK);                /* complete */
+    bad += push_expect(g[2], t++, VSR_CAN_E_DUPLICATE);       /* ACCEL of an emitted sample */
+    bad += push_expect(g[0], t++, VSR_CAN_E_DUPLICATE);       /* the whole sample resent */
+    bad += push_expect(g[1], t++, VSR_CAN_E_DUPLICATE);
+    VT_CHECK(bad == 0);
+
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(st->frames_rx == 20);
+    VT_CHECK(st->err_frames == 1 && st->rtr_frames == 2 && st->unknown_id == 3 && st->wrong_format == 2);
+    VT_CHECK(st->bad_len == 1 && st->bad_crc == 2 && st->bad_counter == 1 && st->duplicates == 5);
+    VT_CHECK(st->samples_ok == 1 && st->frames_used == 3 && st->incomplete_frames == 0);
+    VT_CHECK(vsr_can_asm_rejected(st) == 17 && balanced(st));
+    vsr_imu_sample o;
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && same_rate_sample(&o, &s) && !vsr_can_asm_pop(&A, &o));
+}
+
+/* Frames of one sample interleaved with foreign traffic and with frames of
+ * the next sample; the next sample's frames overtaking the current ones. */
+static void asm_interleave_reorder(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    vt_rng r = vt_rng_make(13);
+    vsr_imu_sample s[40];
+    vsr_can_frame f[40][4];
+    for (uint32_t k = 0; k < 40; k++) {
+        s[k] = rate_sample(k + 12, &r);   /* counters 12, 13, 14, 0, ... */
+        vsr_can_encode_classic(&ids, &s[k], f[k]);
+    }
+    vsr_can_frame foreign;
+    foreign.id = 0x100; foreign.len = 8; foreign.flags = 0;
+    for (int i = 0; i < 64; i++) foreign.data[i] = (uint8_t)i;
+    int bad = 0, got = 0, nforeign = 0;
+    uint64_t t = 0;
+    uint32_t next = 0;
+    /* Pairs (k, k+1) in the order T(k) T(k+1) G(k+1) A(k+1) G(k) A(k):
+     * k+1 completes first but must come out after k. */
+    for (uint32_t k = 0; k < 40; k += 2) {
+        const vsr_can_frame *seqf[6] = {&f[k][0], &f[k + 1][0], &f[k + 1][1], &f[k + 1][2], &f[k][1], &f[k][2]};
+        for (int i = 0; i < 6; i++) {
+            if (vsr_can_asm_push(&A, seqf[i], t += 100) != VSR_CAN_OK) bad++;
+            if ((vt_rng_u64(&r) & 1u) != 0) { (void)vsr_can_asm_push(&A, &foreign, t += 10); nforeign++; }
+            vsr_imu_sample o;
+            while (vsr_can_asm_pop(&A, &o)) {
+                if (!same_rate_sample(&o, &s[next])) bad++;
+                next++;
+                got++;
+            }
+        }
+    }
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(bad == 0 && got == 40);
+    VT_CHECK(st->unknown_id == (uint32_t)nforeign && st->samples_ok == 40 && st->frames_used == 120);
+    VT_CHECK(st->counter_jumps == 0 && st->incomplete_samples == 0 && balanced(st));
+
+    /* MAG first, then TIME/GYRO/ACCEL: the reading is in the sample. MAG after
+     * ACCEL but before the pop: patched into the queued sample. */
+    vsr_imu_sample m = rate_sample(100, &r);
+    m.has_mag = true; m.mag_b = v3(1.0f, 2.0f, 3.0f);
+    vsr_can_frame fm[4];
+    vsr_can_encode_classic(&ids, &m, fm);
+    vsr_imu_sample o;
+    (void)vsr_can_asm_push(&A, &fm[3], t += 100);
+    for (int i = 0; i < 3; i++) (void)vsr_can_asm_push(&A, &fm[i], t += 100);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.has_mag && (o.valid & VSR_IMU_VALID_MAG) && fabsf(o.mag_b.y - 2.0f) < 0.006f);
+    m = rate_sample(101, &r);
+    m.has_mag = true; m.mag_b = v3(-1.0f, -2.0f, -3.0f);
+    vsr_can_encode_classic(&ids, &m, fm);
+    for (int i = 0; i < 4; i++) (void)vsr_can_asm_push(&A, &fm[i], t += 100);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.has_mag && fabsf(o.mag_b.z + 3.0f) < 0.006f);
+    vsr_can_mag lm;
+    VT_CHECK(!vsr_can_asm_pop_mag(&A, &lm));
+    /* A second MAG for the same sample is a duplicate. */
+    VT_CHECK(vsr_can_asm_push(&A, &fm[3], t += 100) == VSR_CAN_E_DUPLICATE);
+    VT_CHECK(balanced(vsr_can_asm_stats_get(&A)));
+}
+
+/* Lost frames: the sample is given up (incomplete) when the next ones are
+ * complete, or on timeout; counter jumps are counted. */
+static void asm_loss_and_timeout(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    vt_rng r = vt_rng_make(14);
+    vsr_can_frame f[4];
+    vsr_imu_sample o;
+    uint64_t t = 0;
+    int got = 0, bad = 0;
+    for (uint32_t k = 0; k < 30; k++) {
+        vsr_imu_sample s = rate_sample(k, &r);
+        vsr_can_encode_classic(&ids, &s, f);
+        for (int i = 0; i < 3; i++) {
+            if (k == 10 && i == 1) continue;          /* GYRO of sample 10 lost */
+            if (k >= 20 && k < 23) continue;          /* samples 20..22 lost entirely */
+            (void)vsr_can_asm_push(&A, &f[i], t += 300);
+        }
+        while (vsr_can_asm_pop(&A, &o)) { got++; if (o.seq == 10 || (o.seq >= 20 && o.seq < 23)) bad++; }
+    }
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(bad == 0 && got == 26);
+    VT_CHECK(st->incomplete_samples == 1 && st->incomplete_frames == 2);
+    VT_CHECK(st->counter_jumps == 2 && st->counter_skipped == 4);
+    VT_CHECK(balanced(st) && st->frames_pending == 0);
+
+    /* A lone TIME frame: pending until the timeout passes, then incomplete. */
+    vsr_imu_sample s = rate_sample(30, &r);
+    vsr_can_encode_classic(&ids, &s, f);
+    (void)vsr_can_asm_push(&A, &f[0], t += 300);
+    VT_CHECK(st->frames_pending == 1 && balanced(st));
+    VT_CHECK(vsr_can_asm_poll(&A, t + 10000u) == 0 && st->frames_pending == 1);
+    VT_CHECK(vsr_can_asm_poll(&A, t + 10001u) == 0 && st->frames_pending == 0 && st->incomplete_frames == 3);
+    VT_CHECK(balanced(st));
+    /* A host clock going backwards does not expire anything. */
+    (void)vsr_can_asm_push(&A, &f[1], t + 20000u);
+    VT_CHECK(vsr_can_asm_poll(&A, 5) == 0 && st->frames_pending == 1);
+
+    /* Nobody pops: the oldest samples are dropped and counted. */
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    for (uint32_t k = 0; k < 6; k++) {
+        vsr_imu_sample q = rate_sample(k, &r);
+        vsr_can_encode_classic(&ids, &q, f);
+        for (int i = 0; i < 3; i++) (void)vsr_can_asm_push(&A, &f[i], 1000u * k + (uint64_t)i);
+    }
+    VT_CHECK(vsr_can_asm_ready(&A) == VSR_CAN_ASM_QUEUE && st->queue_overruns == 6u - VSR_CAN_ASM_QUEUE);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.seq == 6u - VSR_CAN_ASM_QUEUE);
+}
+
+static void asm_fd(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_can_asm_config cfg = vsr_can_asm_config_default(VSR_IMU_DELTA);
+    VT_CHECK(vsr_can_asm_init(&A, &cfg));
+    vt_rng r = vt_rng_make(15);
+    vsr_can_frame f, c[4];
+    vsr_imu_sample o;
+    int got = 0, bad = 0;
+    for (uint32_t k = 250; k < 270; k++) {   /* u8 counter wraps 255 -> 0 */
+        if (k == 260) continue;              /* one lost */
+        vsr_imu_sample s = delta_sample(k, &r);
+        vsr_can_encode_fd(&ids, &s, &f);
+        if (vsr_can_asm_push(&A, &f, 200u * k) != VSR_CAN_OK) bad++;
+        if (k == 255 && vsr_can_asm_push(&A, &f, 200u * k + 1) != VSR_CAN_E_DUPLICATE) bad++;
+        while (vsr_can_asm_pop(&A, &o)) {
+            got++;
+            if (o.seq != k || o.time_us != s.time_us || fabsf(o.dtheta_b.x - s.dtheta_b.x) > 1e-9f + 3e-7f * fabsf(s.dtheta_b.x)) bad++;
+        }
+        vsr_can_encode_classic(&ids, &s, c);   /* classic frames at an FD node */
+        if (vsr_can_asm_push(&A, &c[0], 200u * k + 2) != VSR_CAN_E_FORMAT) bad++;
+    }
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(bad == 0 && got == 19);
+    VT_CHECK(st->samples_ok == 19 && st->duplicates == 1 && st->wrong_format == 19);
+    VT_CHECK(st->counter_jumps == 1 && st->counter_skipped == 1 && balanced(st));
+    /* Invalid configurations are refused and replaced by the defaults. */
+    cfg.ids.fd_id = cfg.ids.classic_base;
+    VT_CHECK(!vsr_can_asm_init(&A, &cfg) && A.cfg.kind == VSR_IMU_RATE);
+    cfg = vsr_can_asm_config_default(VSR_IMU_RATE);
+    cfg.max_hold = VSR_CAN_ASM_SLOTS;
+    VT_CHECK(!vsr_can_asm_init(&A, &cfg));
+}
+
+/* Random frames near our identifiers (random bytes, lengths, flags, some with
+ * a valid CRC) mixed into a real stream: nothing crashes, every real sample
+ * that was not hit comes out right, the books balance, nothing is NaN. */
+static void asm_garbage(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vt_rng r = vt_rng_make(16);
+    int bad = 0;
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_can_asm_config cfg = vsr_can_asm_config_default(kind ? VSR_IMU_DELTA : VSR_IMU_RATE);
+        VT_CHECK(vsr_can_asm_init(&A, &cfg));
+        uint64_t t = 0;
+        uint32_t pushed = 0, out = 0;
+        for (uint32_t k = 0; k < 3000; k++) {
+            vsr_can_frame f[4];
+            size_t n;
+            vsr_imu_sample s = kind ? delta_sample(k, &r) : rate_sample(k, &r);
+            if (kind) { vsr_can_encode_fd(&ids, &s, &f[0]); n = 1; }
+            else n = vsr_can_encode_classic(&ids, &s, f);
+            for (size_t i = 0; i < n; i++) {
+                (void)vsr_can_asm_push(&A, &f[i], t += 50); pushed++;
+                unsigned junk = (unsigned)(vt_rng_u64(&r) % 3u);
+                for (unsigned j = 0; j < junk; j++) {
+                    vsr_can_frame g;
+                    uint64_t x = vt_rng_u64(&r);
+                    g.id = (x & 1u) ? 0x080u + (uint32_t)((x >> 1) % 5u) : (x & 2u) ? 0x0C0u : (uint32_t)(x >> 8);
+                    g.len = (uint8_t)(x >> 16);
+                    if (x & 4u) g.len = (x & 8u) ? 8u : 48u;
+                    g.flags = (uint8_t)((x >> 24) & (x >> 32));
+                    for (int b = 0; b < 64; b++) g.data[b] = (uint8_t)vt_rng_u64(&r);
+                    if (x & 16u) vsr_can_seal(&g);
+                    uint64_t tj = (x & 0xF00u) == 0xF00u ? vt_rng_u64(&r) : (t += 7);  /* wild rx times too */
+                    (void)vsr_can_asm_push(&A, &g, tj); pushed++;
+                }
+                vsr_imu_sample o;
+                while (vsr_can_asm_pop(&A, &o)) {
+                    out++;
+                    if (!vsr_vec3_is_finite(o.gyro_b) || !vsr_vec3_is_finite(o.accel_b) ||
+                        !vsr_vec3_is_finite(o.dtheta_b) || !vsr_vec3_is_finite(o.dvel_b) ||
+                        !vsr_vec3_is_finite(o.mag_b) || !isfinite(o.temp_c)) bad++;
+                }
+            }
+        }
+        const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+        VT_CHECK(st->frames_rx == pushed && balanced(st));
+        VT_CHECK(st->samples_ok == out + st->queue_overruns);
+        /* Most real samples survive (garbage with a valid CRC can collide). */
+        VT_CHECK(out > 2000u);
+        VT_CHECK(st->bad_crc > 0 && st->bad_len > 0 && st->unknown_id > 0);
+    }
+    VT_CHECK(bad == 0);
+}
+
+void suite_can(void)
+{
+    scaling_constants();
+    classic_layout();
+    fd_layout();
+    classic_round_trip();
+    fd_round_trip();
+    classic_corners();
+    fd_corners();
+    decoder_errors();
+    asm_in_order();
+    asm_reject_classes();
+    asm_interleave_reorder();
+    asm_loss_and_timeout();
+    asm_fd();
+    asm_garbage();
+}
