@@ -82,8 +82,9 @@ $(TEL_PUBLISH): tools/tests/tel_publish.c $(TELEMETRY_OBJS) host_sim/telemetry.h
 
 # All LCM traffic of the tests stays inside a private network namespace
 # (tools/tests/netns.sh) with a multicast route on its loopback.
+# Xvfb + xwininfo let the test open lcm-spy's window for real.
 test-tools: $(VENV_STAMP) $(LCMGEN_PY_STAMP) $(LCMGEN_JAR) $(TEL_PUBLISH)
-	@$(APT) iproute2
+	@$(APT) iproute2 xvfb x11-utils
 	@$(PY) tools/tests/test_tools.py --tel-publish $(TEL_PUBLISH) \
 	  --lcm-logger $(LCM_LOGGER) --log $(TOOLS_TEST_LOG) --workdir $(TOOLS_TEST)
 
@@ -92,4 +93,4 @@ tools-test-log: $(VENV_STAMP) $(LCMGEN_PY_STAMP)
 	@$(APT) iproute2
 	tools/tests/netns.sh $(PY) tools/tests/make-test-log.py --lcm-logger $(LCM_LOGGER) -o $(TOOLS_TEST_LOG)
 
-# TEST_TARGETS += test-tools  (registered once the tests exist)
+TEST_TARGETS += test-tools

@@ -75,7 +75,7 @@ def rotate_inv(q, v):
     return p[1:]
 
 
-def health(k, final=False):
+def health(k):
     h = V.versor.node_health_t()
     h.utime = int(time.time() * 1e6)
     h.frames_received = 3 * k + k // 4
@@ -101,6 +101,17 @@ def sim(k, n, t, done):
     s.faults_injected = k // 60
     s.done = 1 if done else 0
     return s
+
+
+def recorded_done(path):
+    """True when the (growing) log holds the final VERSOR_SIM message (done = 1)."""
+    try:
+        for _, ch, msg in V.read_log(path):
+            if ch == V.CH_SIM and msg is not None and msg.done:
+                return True
+    except (IOError, ValueError, RuntimeError):
+        pass
+    return False
 
 
 def main():
@@ -165,9 +176,13 @@ def main():
             delay = start + (k + 1) * period - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
-        lc.publish(V.CH_HEALTH, health(n, final=True).encode())
+        lc.publish(V.CH_HEALTH, health(n).encode())
         lc.publish(V.CH_SIM, sim(n, n, n * period, True).encode())
-        time.sleep(0.3)
+        # Stop the logger only once it has written the last message (it drops
+        # what is still in its socket when interrupted).
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline and not recorded_done(tmp):
+            time.sleep(0.05)
     finally:
         logger.send_signal(signal.SIGINT)
         try:
@@ -182,9 +197,11 @@ def main():
     os.replace(tmp, args.output)
     print("make-test-log: %s, %d bytes: %s" % (args.output, os.path.getsize(args.output),
                                                ", ".join("%s %d" % kv for kv in sorted(counts.items()))))
-    if counts.get(V.CH_ATTITUDE, 0) != n:
-        sys.exit("make-test-log: the log holds %d attitude messages, %d were published"
-                 % (counts.get(V.CH_ATTITUDE, 0), n))
+    seqs = {msg.seq for _, ch, msg in V.read_log(args.output) if ch == V.CH_ATTITUDE and msg is not None}
+    missing = sorted(set(range(SEQ0, SEQ0 + n)) - seqs)
+    if missing:
+        sys.exit("make-test-log: the log lacks %d of the %d attitude messages published (seq %s)"
+                 % (len(missing), n, ", ".join(map(str, missing[:20]))))
     return 0
 
 

@@ -1,0 +1,442 @@
+#!/usr/bin/env python3
+"""test_tools.py: tests of the versor LCM tools (`make test-tools`).
+
+Runs itself inside a private network namespace (tools/tests/netns.sh) so all
+LCM traffic stays there, then checks:
+  - the quaternion / Euler / error helpers of versor_lcm on known values;
+  - C -> LCM -> Python: host_sim/telemetry.c (through tel_publish) publishes
+    one record of each type, a Python subscriber checks every field;
+  - versor-monitor --once on the live bus while tel_publish runs;
+  - a fresh synthetic run recorded by the real lcm-logger (make-test-log.py);
+  - on that fresh log and on the committed tests/data/tools-test.lcmlog:
+    versor-monitor --log, lcmlog2csv (joined and --channels) and plot-run,
+    checked for content: row counts, joined fraction, finite unit
+    quaternions, the known perturbation of the synthetic run, PNG header/size;
+  - tools that must fail do: a log without attitude, undecodable messages;
+  - lcm-spy: the types jar holds versor/*.class, lcm-spy loads the 5 types,
+    and (when Xvfb is there) opens its window and survives live traffic.
+Last line: "N passed, N failed".
+"""
+
+import argparse
+import csv
+import importlib.util
+import math
+import os
+import re
+import select
+import struct
+import subprocess
+import sys
+import threading
+import time
+import zipfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TOOLS = os.path.dirname(HERE)
+ROOT = os.path.dirname(TOOLS)
+sys.path.insert(0, TOOLS)
+import versor_lcm as V  # noqa: E402
+
+spec = importlib.util.spec_from_file_location("make_test_log", os.path.join(HERE, "make-test-log.py"))
+MTL = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(MTL)
+
+PY = sys.executable
+passed = 0
+failed = 0
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+        print("  ok    %s" % name)
+    else:
+        failed += 1
+        print("  FAIL  %s%s" % (name, ("  (" + detail + ")") if detail else ""))
+    sys.stdout.flush()
+    return cond
+
+
+def tool(name, *args, timeout=60):
+    return subprocess.run([PY, os.path.join(TOOLS, name)] + list(args), capture_output=True,
+                          text=True, timeout=timeout, cwd=ROOT)
+
+
+def near(a, b, tol):
+    return a is not None and b is not None and abs(a - b) <= tol
+
+
+# ---- helpers ---------------------------------------------------------------
+
+def test_helpers():
+    print("versor_lcm helpers")
+    r, p, y = 0.3, -0.4, 2.9
+    q = V.qmul(V.qmul(MTL.axis_angle((0, 0, 1), y), MTL.axis_angle((0, 1, 0), p)),
+               MTL.axis_angle((1, 0, 0), r))
+    e = V.euler_zyx(q)
+    check("euler_zyx inverts Rz(yaw) Ry(pitch) Rx(roll)",
+          all(near(a, b, 1e-12) for a, b in zip(e, (r, p, y))), str(e))
+    check("euler_zyx(-q) == euler_zyx(q)",
+          all(near(a, b, 1e-12) for a, b in zip(V.euler_zyx(tuple(-c for c in q)), e)))
+    d = MTL.axis_angle((0.6, 0.0, 0.8), 0.25)
+    check("error_angle(q d, q) = |d| ", near(V.error_angle(V.qmul(q, d), q), 0.25, 1e-12))
+    check("error_angle(-(q d), q) = |d| (q ~ -q)",
+          near(V.error_angle(tuple(-c for c in V.qmul(q, d)), q), 0.25, 1e-12))
+    check("error_angle(q, q) = 0", V.error_angle(q, q) < 1e-7)
+    # i j = k (Hamilton)
+    check("qmul is Hamilton (i j = k)", V.qmul((0, 1, 0, 0), (0, 0, 1, 0)) == (0, 0, 0, 1))
+    check("euler_zyx of a zero quaternion is NaN, no exception",
+          all(math.isnan(x) for x in V.euler_zyx((0.0, 0.0, 0.0, 0.0))))
+
+
+# ---- live LCM --------------------------------------------------------------
+
+def test_telemetry_roundtrip(tel_publish):
+    print("C telemetry -> LCM -> Python")
+    lc = V.lcm.LCM()
+    got = {ch: [] for ch in V.CHANNELS}
+
+    def handler(ch, data):
+        got[ch].append(V.decode(ch, data))
+
+    lc.subscribe("VERSOR_.*", handler)
+    stop = threading.Event()
+
+    def loop():
+        while not stop.is_set():
+            lc.handle_timeout(50)
+
+    th = threading.Thread(target=loop)
+    th.start()
+    t_before = int(time.time() * 1e6)
+    n = 5
+    r = subprocess.run([tel_publish, str(n), "5"], capture_output=True, text=True, timeout=30)
+    t_after = int(time.time() * 1e6)
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline and not (got[V.CH_SIM] and len(got[V.CH_ATTITUDE]) >= n):
+        time.sleep(0.02)
+    stop.set()
+    th.join()
+    check("tel_publish exits 0", r.returncode == 0, r.stderr.strip())
+    for ch, want in ((V.CH_ATTITUDE, n), (V.CH_TRUTH, n), (V.CH_IMU, n), (V.CH_HEALTH, 1), (V.CH_SIM, 1)):
+        check("%s: %d messages received and decoded" % (ch, want),
+              len(got[ch]) == want and all(m is not None for m in got[ch]), "got %d" % len(got[ch]))
+    f32 = lambda x: struct.unpack("f", struct.pack("f", x))[0]  # noqa: E731
+    axis = (1 / 3, 2 / 3, 2 / 3)
+    ok_att = ok_tru = ok_imu = ok_time = True
+    for i in range(min(n, len(got[V.CH_ATTITUDE]), len(got[V.CH_TRUTH]), len(got[V.CH_IMU]))):
+        a, t, s = got[V.CH_ATTITUDE][i], got[V.CH_TRUTH][i], got[V.CH_IMU][i]
+        seq, ts = 100 + i, 1000000 + 10000 * i
+        h = 0.5 * 0.05 * i
+        qt = (math.cos(h), math.sin(h) * axis[0], math.sin(h) * axis[1], math.sin(h) * axis[2])
+        ok_tru &= (t.seq == seq and t.sample_time_us == ts
+                   and all(near(x, y, 1e-15) for x, y in zip(t.q, qt))
+                   and list(t.omega) == [0.1, -0.2, 0.3])
+        ok_att &= (a.seq == seq and a.sample_time_us == ts and a.status == i % 3
+                   and list(a.q) == [f32(x) for x in qt]
+                   and list(a.rate) == [f32(0.1), f32(-0.2), f32(0.3)])
+        ok_imu &= (s.seq == seq and s.sample_time_us == ts and s.flags == i
+                   and list(s.gyro) == [f32(0.1), f32(-0.2), f32(0.3)]
+                   and list(s.accel) == [0.0, 0.0, f32(-9.80665)]
+                   and (s.has_mag == 1 and list(s.mag) == [20.0, 0.0, 45.0]
+                        if i % 2 == 0 else s.has_mag == 0 and list(s.mag) == [0.0, 0.0, 0.0]))
+        ok_time &= all(t_before <= m.utime <= t_after for m in (a, t, s))
+    check("truth_t fields (seq, time, double q, omega)", ok_tru)
+    check("attitude_t fields (seq, time, float q, rate, status)", ok_att)
+    check("imu_sample_t fields (gyro, accel, mag / has_mag, flags)", ok_imu)
+    check("utime is the publish wall time", ok_time)
+    if got[V.CH_HEALTH]:
+        h = got[V.CH_HEALTH][0]
+        check("node_health_t: every counter in declaration order",
+              [getattr(h, f) for f in V.HEALTH_FIELDS] == [1000 * (k + 1) + n for k in range(len(V.HEALTH_FIELDS))])
+    if got[V.CH_SIM]:
+        s = got[V.CH_SIM][0]
+        check("sim_status_t fields", (s.scenario, s.sim_time, s.frames_sent, s.samples_sent,
+                                      s.faults_injected, s.done) == ("telemetry-selftest", 0.01 * n, 3 * n, n, 7, 1))
+
+
+def test_monitor_live(tel_publish):
+    print("versor-monitor --once on the live bus")
+    mon = subprocess.Popen([PY, os.path.join(TOOLS, "versor-monitor"), "--once", "--timeout", "15",
+                            "--settle", "1.5"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)  # the monitor subscribes; it prints 1.5 s after the first attitude
+    pub = subprocess.run([tel_publish, "40", "10"], capture_output=True, text=True, timeout=30)
+    try:
+        out, err = mon.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        mon.kill()
+        out, err = mon.communicate()
+    check("publisher ran", pub.returncode == 0, pub.stderr.strip())
+    check("monitor --once exits 0 after attitude", mon.returncode == 0, err.strip())
+    check("monitor shows the last attitude (seq 139)", "attitude      : seq 139" in out, out[:300])
+    m = re.search(r"error \(deg\)   : last ([0-9.]+).*joined (\d+)", out)
+    check("monitor joins truth by seq: error ~0 (float rounding only)",
+          m is not None and float(m.group(1)) < 1e-4 and int(m.group(2)) == 40, m.group(0) if m else out)
+    m = re.search(r"messages      : attitude (\d+) @ ([0-9.]+) Hz", out)
+    check("monitor counts all 40 attitudes at ~100 Hz",
+          m is not None and int(m.group(1)) == 40 and 40.0 < float(m.group(2)) < 150.0, m.group(0) if m else "")
+    check("monitor shows health and simulator status",
+          "rx_bad_crc" in out and "scenario telemetry-selftest" in out)
+    r = subprocess.run([PY, os.path.join(TOOLS, "versor-monitor"), "--once", "--timeout", "0.5"],
+                       capture_output=True, text=True, timeout=20)
+    check("monitor --once exits 1 when nothing arrives", r.returncode == 1, r.stderr.strip())
+
+
+def make_fresh_log(workdir, lcm_logger):
+    print("synthetic run recorded by lcm-logger")
+    out = os.path.join(workdir, "fresh.lcmlog")
+    r = subprocess.run([PY, os.path.join(HERE, "make-test-log.py"), "--lcm-logger", lcm_logger, "-o", out],
+                       capture_output=True, text=True, timeout=60)
+    check("make-test-log.py records a log with lcm-logger", r.returncode == 0 and os.path.exists(out),
+          (r.stdout + r.stderr).strip())
+    return out
+
+
+# ---- recorded logs ---------------------------------------------------------
+
+def log_facts(path):
+    counts, sim, att_seqs, truth_seqs = {}, None, [], set()
+    for _, ch, msg in V.read_log(path):
+        if msg is None:
+            continue
+        counts[ch] = counts.get(ch, 0) + 1
+        if ch == V.CH_SIM:
+            sim = msg
+        elif ch == V.CH_ATTITUDE:
+            att_seqs.append(msg.seq)
+        elif ch == V.CH_TRUTH:
+            truth_seqs.add(msg.seq)
+    joinable = sum(1 for s in att_seqs if s in truth_seqs)
+    return counts, sim, len(att_seqs), joinable
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        return None
+    return struct.unpack(">II", head[16:24])
+
+
+def test_log(path, workdir, tag):
+    print("tools on %s" % os.path.relpath(path, ROOT))
+    counts, sim, n_att, joinable = log_facts(path)
+    synthetic = sim is not None and sim.scenario == MTL.SCENARIO
+    perturb_deg = math.degrees(MTL.PERTURB_RAD)
+    check("%s: holds attitude and truth" % tag, n_att > 0 and counts.get(V.CH_TRUTH, 0) > 0, str(counts))
+
+    # versor-monitor --log
+    r = tool("versor-monitor", "--log", path, "--once")
+    out = r.stdout
+    check("%s: monitor --log exits 0" % tag, r.returncode == 0, r.stderr.strip())
+    check("%s: monitor shows quaternion, Euler, rates, health, rates per channel" % tag,
+          all(s in out for s in ("q_nb", "euler (deg)", "rate (rad/s)", "node health", "messages")), out[:400])
+    m = re.search(r"messages      : attitude (\d+) @ ([0-9.]+) Hz\s+truth (\d+)", out)
+    check("%s: monitor counts every attitude and truth message" % tag,
+          m is not None and int(m.group(1)) == n_att and int(m.group(3)) == counts.get(V.CH_TRUTH, 0),
+          m.group(0) if m else out)
+    m = re.search(r"error \(deg\)   : last ([0-9.]+) \(seq \d+\)  mean ([0-9.]+)  rms ([0-9.]+)"
+                  r"  max ([0-9.]+)  joined (\d+)", out)
+    check("%s: monitor joins %d attitude/truth pairs by seq" % (tag, joinable),
+          m is not None and int(m.group(5)) == joinable, m.group(0) if m else out)
+    if synthetic and m:
+        check("%s: monitor error = the known perturbation %.6f deg" % (tag, perturb_deg),
+              all(near(float(m.group(k)), perturb_deg, 2e-5) for k in (1, 2, 3, 4)), m.group(0))
+        mr = re.search(r"attitude \d+ @ ([0-9.]+) Hz", out)
+        check("%s: monitor's attitude rate over the log ~ %g Hz" % (tag, MTL.RATE_HZ),
+              mr is not None and 0.7 * MTL.RATE_HZ < float(mr.group(1)) < 1.3 * MTL.RATE_HZ, mr and mr.group(0))
+
+    # lcmlog2csv (joined)
+    csv_path = os.path.join(workdir, tag + ".csv")
+    r = tool("lcmlog2csv", path, "-o", csv_path)
+    check("%s: lcmlog2csv exits 0" % tag, r.returncode == 0, r.stderr.strip())
+    with open(csv_path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    check("%s: one CSV row per attitude message (%d)" % (tag, n_att), len(rows) == n_att, str(len(rows)))
+    joined = [x for x in rows if x["error_deg"] != ""]
+    frac = len(joined) / len(rows) if rows else 0.0
+    check("%s: joined fraction %.3f = joinable seqs, >= 0.9" % (tag, frac),
+          len(joined) == joinable and frac >= 0.9, "%d joined, %d joinable" % (len(joined), joinable))
+    fl = lambda x, cols: [float(x[c]) for c in cols]  # noqa: E731
+    qe = [fl(x, ("q_w", "q_x", "q_y", "q_z")) for x in rows]
+    qt = [fl(x, ("qt_w", "qt_x", "qt_y", "qt_z")) for x in joined]
+    unit = lambda q: all(math.isfinite(c) for c in q) and abs(math.sqrt(sum(c * c for c in q)) - 1) < 1e-5  # noqa: E731
+    check("%s: estimated quaternions finite and unit" % tag, all(unit(q) for q in qe))
+    check("%s: true quaternions finite and unit" % tag, all(unit(q) for q in qt))
+    errs = [float(x["error_deg"]) for x in joined]
+    check("%s: error_deg finite, in [0, 180]" % tag, all(0.0 <= e <= 180.0 for e in errs))
+    recomputed = all(near(V.error_angle(a, b), math.radians(e), 1e-9) for a, b, e in
+                     zip([fl(x, ("q_w", "q_x", "q_y", "q_z")) for x in joined], qt, errs))
+    check("%s: error_deg = 2 atan2(|e_v|,|e_w|) of conj(q_true) q_est" % tag, recomputed)
+    seqs = [int(x["seq"]) for x in rows]
+    check("%s: rows in log order with increasing seq" % tag, seqs == sorted(seqs))
+    if synthetic:
+        check("%s: every exported error = the known perturbation %.6f deg" % (tag, perturb_deg),
+              all(near(e, perturb_deg, 2e-5) for e in errs), "min %g max %g" % (min(errs), max(errs)))
+        bad = 0
+        for x in joined:
+            t = (int(x["sample_time_us"]) - MTL.T0_US) * 1e-6
+            q_true, omega = MTL.q_true_at(t)
+            want = [math.degrees(a) for a in V.euler_zyx(q_true)]
+            got = fl(x, ("roll_true_deg", "pitch_true_deg", "yaw_true_deg"))
+            dyaw = (got[2] - want[2] + 180.0) % 360.0 - 180.0
+            if not (near(got[0], want[0], 1e-9) and near(got[1], want[1], 1e-9) and abs(dyaw) < 1e-9):
+                bad += 1
+            if not all(near(a, b, 1e-12) for a, b in zip(fl(x, ("omega_true_x", "omega_true_y", "omega_true_z")), omega)):
+                bad += 1
+        check("%s: truth Euler angles and omega match the generator's trajectory" % tag, bad == 0, "%d bad" % bad)
+        deg = [x for x in rows if int(x["status"]) == V.versor.attitude_t.STATUS_DEGRADED]
+        check("%s: status column carries the 10 degraded samples" % tag, len(deg) == 10, str(len(deg)))
+        check("%s: gyro/accel joined from VERSOR_IMU for every row" % tag,
+              all(x["gyro_x"] != "" and x["accel_z"] != "" for x in rows))
+
+    # lcmlog2csv --channels
+    chdir = os.path.join(workdir, tag + "-channels")
+    r = tool("lcmlog2csv", path, "--channels", chdir)
+    ok = r.returncode == 0
+    for ch, n in counts.items():
+        p = os.path.join(chdir, ch + ".csv")
+        ok &= os.path.exists(p) and sum(1 for _ in open(p)) == n + 1
+    check("%s: --channels writes one raw CSV per channel, one row per message" % tag, ok, r.stderr.strip())
+    with open(os.path.join(chdir, V.CH_HEALTH + ".csv")) as f:
+        header = f.readline().strip().split(",")
+    check("%s: raw health CSV has every node_health_t field" % tag,
+          header == ["log_timestamp_us", "utime"] + V.HEALTH_FIELDS, str(header))
+
+    # plot-run from the log and from the CSV
+    for src, name in ((path, tag + ".png"), (csv_path, tag + "-from-csv.png")):
+        png = os.path.join(workdir, name)
+        r = tool("plot-run", src, "-o", png, timeout=120)
+        size = png_size(png) if os.path.exists(png) else None
+        check("%s: plot-run %s -> PNG %s, > 30 kB" % (tag, "log" if src == path else "CSV", size),
+              r.returncode == 0 and size is not None and size[0] >= 800 and size[1] >= 600
+              and os.path.getsize(png) > 30000, r.stderr.strip()[-300:])
+
+
+def test_failures(workdir):
+    print("tools refuse what they cannot show")
+    empty = os.path.join(workdir, "no-attitude.lcmlog")
+    log = V.lcm.EventLog(empty, "w", overwrite=True)
+    h = V.versor.node_health_t()
+    log.write_event(1000, V.CH_HEALTH, h.encode())
+    a = V.versor.attitude_t()
+    bogus = bytearray(a.encode())
+    bogus[0] ^= 0xFF  # wrong fingerprint
+    log.write_event(2000, V.CH_ATTITUDE, bytes(bogus))
+    log.write_event(3000, "OTHER_CHANNEL", b"xyz")
+    log.close()
+    r = tool("versor-monitor", "--log", empty)
+    check("monitor --log exits 1 without attitude", r.returncode == 1)
+    check("monitor counts undecodable and foreign messages",
+          "OTHER_CHANNEL=1" in r.stdout and "undecodable 1" in r.stdout, r.stdout[-300:])
+    r = tool("lcmlog2csv", empty, "-o", os.path.join(workdir, "empty.csv"))
+    check("lcmlog2csv exits 1 without attitude", r.returncode == 1)
+    r = tool("plot-run", empty, "-o", os.path.join(workdir, "empty.png"))
+    check("plot-run exits 1 without attitude", r.returncode == 1)
+    for t in ("versor-monitor", "lcmlog2csv", "plot-run", "lcm-spy"):
+        r = tool(t, "--help")
+        check("%s --help" % t, r.returncode == 0 and len(r.stdout) > 200)
+
+
+def start_xvfb(xvfb, errlog):
+    """Starts Xvfb on a free display (not 0: other sessions may use the low ones);
+    returns (process, ":N") once a client can connect, or (None, None)."""
+    base = 100 + os.getpid() % 400
+    for n in range(base, base + 10):
+        if os.path.exists("/tmp/.X%d-lock" % n) or os.path.exists("/tmp/.X11-unix/X%d" % n):
+            continue
+        xs = subprocess.Popen([xvfb, ":%d" % n, "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+                              stdout=subprocess.DEVNULL, stderr=errlog)
+        env = dict(os.environ, DISPLAY=":%d" % n)
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline and xs.poll() is None:
+            if subprocess.run(["xwininfo", "-root"], capture_output=True, env=env).returncode == 0:
+                return xs, ":%d" % n
+            time.sleep(0.2)
+        if xs.poll() is None:
+            xs.kill()
+        xs.wait()
+    return None, None
+
+
+def test_lcm_spy(tel_publish, workdir):
+    print("lcm-spy")
+    r = tool("lcm-spy", "--build-jar", timeout=180)
+    jar = r.stdout.strip()
+    names = zipfile.ZipFile(jar).namelist() if r.returncode == 0 and os.path.exists(jar) else []
+    check("types jar builds with versor/*.class",
+          all("versor/%s.class" % t in names for t in
+              ("attitude_t", "truth_t", "imu_sample_t", "node_health_t", "sim_status_t")), r.stderr.strip())
+    cp = tool("lcm-spy", "--print-classpath").stdout.strip()
+    r = subprocess.run(["java", "-Djava.awt.headless=true", "-cp", cp, "lcm.spy.Spy"],
+                       capture_output=True, text=True, timeout=60)
+    check("headless lcm.spy.Spy loads the 5 versor types", "Found 5 LCM types" in r.stdout,
+          r.stdout[-300:] + r.stderr[-300:])
+    xvfb = "/usr/bin/Xvfb"
+    if not os.path.exists(xvfb):
+        print("  (Xvfb not installed: lcm-spy's window is not tested)")
+        return
+    xerr = open(os.path.join(workdir, "xvfb.log"), "w")
+    xs, disp = start_xvfb(xvfb, xerr)
+    spy = None
+    try:
+        if not check("Xvfb starts", xs is not None, "see %s" % xerr.name):
+            return
+        env = dict(os.environ, DISPLAY=disp)
+        spy_log = open(os.path.join(workdir, "lcm-spy.log"), "w+")
+        spy = subprocess.Popen([PY, os.path.join(TOOLS, "lcm-spy")], stdout=spy_log, stderr=subprocess.STDOUT,
+                               env=env, cwd=ROOT)
+        title = False
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and not title and spy.poll() is None:
+            time.sleep(0.5)
+            w = subprocess.run(["xwininfo", "-root", "-tree"], capture_output=True, text=True, env=env)
+            title = '"LCM Spy"' in w.stdout
+        spy_log.seek(0)
+        check("lcm-spy opens its window under Xvfb", title, spy_log.read()[-400:])
+        pub = subprocess.run([tel_publish, "50", "5"], capture_output=True, text=True, timeout=30)
+        time.sleep(1.0)
+        alive = spy.poll() is None
+        spy_log.seek(0)
+        text = spy_log.read()
+        check("lcm-spy survives live versor traffic", alive and pub.returncode == 0
+              and "Exception" not in text and "Found 5 LCM types" in text, text[-400:])
+    finally:
+        if spy is not None and spy.poll() is None:
+            spy.terminate()
+            spy.wait(timeout=10)
+        if xs is not None:
+            xs.terminate()
+            xs.wait(timeout=10)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--tel-publish", required=True, help="the built tools/tests/tel_publish.c")
+    ap.add_argument("--lcm-logger", required=True)
+    ap.add_argument("--log", required=True, help="committed recorded log to check")
+    ap.add_argument("--workdir", required=True)
+    args = ap.parse_args()
+    if not os.environ.get("VERSOR_TEST_NETNS"):
+        os.environ["VERSOR_TEST_NETNS"] = "1"
+        os.execv(os.path.join(HERE, "netns.sh"), [os.path.join(HERE, "netns.sh"), PY] + sys.argv)
+    os.makedirs(args.workdir, exist_ok=True)
+    tel = os.path.abspath(args.tel_publish)
+    test_helpers()
+    test_telemetry_roundtrip(tel)
+    test_monitor_live(tel)
+    fresh = make_fresh_log(args.workdir, args.lcm_logger)
+    if os.path.exists(fresh):
+        test_log(fresh, args.workdir, "fresh")
+    test_log(os.path.abspath(args.log), args.workdir, "committed")
+    test_failures(args.workdir)
+    test_lcm_spy(tel, args.workdir)
+    print("%d passed, %d failed" % (passed, failed))
+    return 0 if failed == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
