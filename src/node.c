@@ -230,7 +230,7 @@ static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic)
     n->seq_raw_prev = (uint16_t)(s->seq & 0xFFFFu);
     n->have_prev = true;
     n->cand = false;
-    n->invalid_since_prev = 0;
+    n->skipped = 0;
 }
 
 static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
@@ -245,15 +245,18 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
 
     if (!ok_input) {
         /* Sensor-invalid: counted, not integrated, time not advanced (the next
-         * good sample bridges over it), unless it repeats or goes back. */
+         * good sample bridges over it), unless it repeats or goes back. Its
+         * seq is not counted lost. */
         uint64_t d0 = 0;
         if (n->have_prev && !time_after(classic, n->raw_prev, s->time_us, &d0)) {
-            if (d0 == 0u && ((s->seq - n->seq_raw_prev) & (classic ? 0xFFFFu : 0xFFFFFFFFu)) == 0u) n->h.dup_samples++;
-            else n->h.time_backwards++;
+            uint32_t sd0 = (s->seq - (classic ? n->seq_raw_prev : n->seq_prev)) & (classic ? 0xFFFFu : 0xFFFFFFFFu);
+            if (d0 == 0u && sd0 == 0u) { n->h.dup_samples++; return; }
+            n->h.time_backwards++;
+            if (sd0 != 0u && sd0 < (classic ? 0x8000u : 0x80000000u) && n->skipped < UINT16_MAX) n->skipped++;
             return;
         }
         n->h.samples_invalid++;
-        if (n->invalid_since_prev < UINT16_MAX) n->invalid_since_prev++;
+        if (n->skipped < UINT16_MAX) n->skipped++;
         mark_degraded(n);
         settle_status(n, false);
         emit_record(n, s, rx, time_unwrap(n, classic, s->time_us), seq_unwrap(n, classic, s->seq), 0.0f, 0, false);
@@ -283,7 +286,12 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
         if (n->cand && time_after(classic, n->cand_raw, s->time_us, &dc) && dc <= n->cfg.max_gap_us) n->cand_n++;
         else { n->cand = true; n->cand_n = 1; }
         n->cand_raw = s->time_us;
-        if (n->cand_n < n->cfg.resync_n) { n->h.time_backwards++; return; }
+        if (n->cand_n < n->cfg.resync_n) {
+            n->h.time_backwards++;
+            /* Its seq, if ahead, is not "lost": it arrived and was rejected. */
+            if (sd != 0u && sd < (classic ? 0x8000u : 0x80000000u) && n->skipped < UINT16_MAX) n->skipped++;
+            return;
+        }
         n->h.resyncs++;
         n->h.samples_ok++;
         advance(n, s, classic);
@@ -306,13 +314,13 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
         miss_t = sd - 1u;
     }
     uint64_t miss_s = seq_ok ? (uint64_t)(sd - 1u) : miss_t;
-    uint64_t lost = miss_s > n->invalid_since_prev ? miss_s - n->invalid_since_prev : 0u;
+    uint64_t lost = miss_s > n->skipped ? miss_s - n->skipped : 0u;
     n->h.samples_lost += (uint32_t)(lost > 0xFFFFFFFFu ? 0xFFFFFFFFu : lost);
     bool long_gap = d > n->cfg.max_gap_us || miss_t > n->cfg.bridge_max;
     bool bridged = !long_gap && miss_t > 0u;
 
     /* Learn the period from clean consecutive-seq intervals. */
-    if (per == 0 && sd == 1u && !long_gap && n->invalid_since_prev == 0) {
+    if (per == 0 && sd == 1u && !long_gap && n->skipped == 0) {
         if (d < n->learn_min) n->learn_min = (uint32_t)d;
         if (++n->learn_n >= LEARN_N) n->h.period_us = n->learn_min;
     }

@@ -77,13 +77,17 @@ typedef struct {
  * sample-level ones here. Accounting, at any time:
  *   can.frames_rx  == can.frames_used + vsr_can_asm_rejected(&can) + can.frames_pending
  *   can.samples_ok == samples_in (+ samples still in the assembler queue, normally 0)
- *   samples_in     == samples_ok + dup_samples + time_backwards + samples_invalid */
+ *   samples_in     == samples_ok + dup_samples + time_backwards + samples_invalid
+ * and for a sender whose seq and time both advance by one sample per sample,
+ * every seq from the first received to the last is exactly one of samples_ok,
+ * samples_invalid, time_backwards (with a seq ahead) or samples_lost. */
 typedef struct {
     vsr_can_asm_stats can;
     uint32_t samples_in;       /* samples from the assembler */
     uint32_t samples_ok;       /* accepted in time order (integrated, or used to start) */
-    uint32_t samples_lost;     /* samples that never arrived (seq gaps; time gaps when
-                                  seq is inconsistent), not counting invalid ones */
+    uint32_t samples_lost;     /* samples that never arrived: seq gaps (time gaps when seq
+                                  is inconsistent) minus the samples of the gap that did
+                                  arrive but were counted invalid or time_backwards */
     uint32_t dup_samples;      /* same seq and time as the previous sample: dropped */
     uint32_t time_backwards;   /* time not after the previous sample's: dropped */
     uint32_t samples_invalid;  /* sensor fault flag or gyro/dtheta invalid: not integrated */
@@ -120,7 +124,9 @@ typedef struct {
     uint64_t rx_last;         /* host time of the last sample */
     uint32_t learn_min;
     uint8_t  learn_n;
-    uint16_t invalid_left, degraded_left, invalid_since_prev;
+    uint16_t invalid_left, degraded_left;
+    uint16_t skipped;         /* samples since the previous accepted one that arrived but
+                                 were not used (invalid, rejected): not lost */
     bool     cand;            /* resync candidate timeline */
     uint64_t cand_raw;
     uint16_t cand_n;

@@ -1,0 +1,607 @@
+/* The node logic (node.h): frames through the codec, assembler, time checks
+ * and vsr_att to attitude records. Attitude is measured against a double-
+ * precision truth built from the quantised rates the wire carries; gaps,
+ * wraps, duplicates, time going backwards, resync, staleness and garbage are
+ * each checked against the counters, and the books must balance. */
+#include "vt.h"
+#include "ref.h"
+#include "versor/node.h"
+
+static vsr_node N;                 /* static: same footprint on the target */
+static vsr_node_output LAST;
+static unsigned long NREC, NONFINITE;
+
+static vsr_vec3 v3(float x, float y, float z) { vsr_vec3 v; v.x = x; v.y = y; v.z = z; return v; }
+
+static void drain_out(void)
+{
+    vsr_node_output o;
+    while (vsr_node_pop_output(&N, &o)) {
+        NREC++;
+        if (!vsr_quat_is_finite(o.q_nb) || !vsr_vec3_is_finite(o.rate_b) || !isfinite(o.dt_s) ||
+            fabs(rq_norm(rq_of(o.q_nb)) - 1.0) > 1e-5) NONFINITE++;
+        LAST = o;
+    }
+}
+
+static void reset(const vsr_node_config *c)
+{
+    VT_CHECK(vsr_node_init(&N, c));
+    NREC = 0;
+    NONFINITE = 0;
+}
+
+/* A simulated sensor: wire time/seq/counter and the frames it sends. */
+typedef struct {
+    vsr_imu_kind kind;
+    vsr_can_ids ids;
+    uint64_t t_us;       /* sensor time of the next sample */
+    uint32_t seq;
+    uint8_t counter;
+    uint64_t rx_us;      /* host clock */
+    uint32_t frames;     /* frames pushed */
+} sensor;
+
+static sensor sensor_make(vsr_imu_kind kind, uint64_t t0, uint32_t seq0)
+{
+    sensor s;
+    s.kind = kind; s.ids = vsr_can_ids_default(); s.t_us = t0; s.seq = seq0;
+    s.counter = (uint8_t)(kind == VSR_IMU_DELTA ? seq0 & 0xFFu : seq0 % 15u);
+    s.rx_us = 1000000u; s.frames = 0;
+    return s;
+}
+
+/* The next sample: rate w_b (rad/s) for classic, w_b * h for FD, h = dt_us. */
+static vsr_imu_sample next_sample(sensor *se, vsr_vec3 w_b, uint32_t dt_us)
+{
+    se->t_us += dt_us;
+    vsr_imu_sample s = vsr_imu_sample_default(se->kind);
+    s.time_us = se->t_us;
+    s.seq = se->seq++;
+    s.counter = se->counter;
+    se->counter = vsr_can_counter_next(se->kind, se->counter);
+    if (se->kind == VSR_IMU_DELTA) s.dtheta_b = vsr_vec3_scale(w_b, (float)dt_us * 1e-6f);
+    else s.gyro_b = w_b;
+    return s;
+}
+
+static void push_frames(sensor *se, const vsr_imu_sample *s)
+{
+    vsr_can_frame f[4];
+    size_t n = 1;
+    if (se->kind == VSR_IMU_DELTA) vsr_can_encode_fd(&se->ids, s, &f[0]);
+    else n = vsr_can_encode_classic(&se->ids, s, f);
+    for (size_t i = 0; i < n; i++) {
+        (void)vsr_node_push_frame(&N, &f[i], se->rx_us += 50u);
+        se->frames++;
+    }
+    se->rx_us += 1000u - 50u * n;
+    drain_out();
+}
+
+/* Sends one sample; returns it. */
+static vsr_imu_sample send(sensor *se, vsr_vec3 w_b, uint32_t dt_us)
+{
+    vsr_imu_sample s = next_sample(se, w_b, dt_us);
+    push_frames(se, &s);
+    return s;
+}
+
+/* A rate that is an exact multiple of the gyro LSB, so the wire carries it exactly. */
+static vsr_vec3 exact_rate(int nx, int ny, int nz)
+{
+    return v3((float)nx * VSR_CAN_GYRO_LSB, (float)ny * VSR_CAN_GYRO_LSB, (float)nz * VSR_CAN_GYRO_LSB);
+}
+
+/* q0 (x) exp(w T) in double: the truth for a constant body rate. */
+static rq truth_const(vsr_quat q0, vsr_vec3 w, double T)
+{
+    rv a = rv_of(w);
+    a.x *= T; a.y *= T; a.z *= T;
+    return rq_mul(rq_of(q0), rv_to_quat(a));
+}
+
+/* The FD equivalent: n increments dth quantised as the wire does. */
+static rq truth_fd(vsr_quat q0, vsr_vec3 dth, double n)
+{
+    rv a;
+    a.x = n * (double)dth.x; a.y = n * (double)dth.y; a.z = n * (double)dth.z;
+    return rq_mul(rq_of(q0), rv_to_quat(a));
+}
+
+static vsr_quat generic_q0(void)
+{
+    return vsr_quat_normalize(vsr_quat_make(0.3f, -0.5f, 0.7f, 0.4f));
+}
+
+static void status_checks_health(void)
+{
+    VT_CHECK(vsr_node_get_health(&N)->status == vsr_node_get_status(&N));
+}
+
+/* ---- steady state: correct attitude, time from timestamps ------------- */
+
+static void classic_constant_rate(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    VT_CHECK(c.method == VSR_ATT_CONING2 && c.can.kind == VSR_IMU_RATE && c.period_us == 0);
+    c.q0_nb = generic_q0();
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 777000u, 100);
+    vsr_vec3 w = exact_rate(400, -250, 900);
+    vt_rng r = vt_rng_make(21);
+    uint64_t t0 = 0;
+    double worst = 0;
+    int bad = 0;
+    for (int k = 0; k < 3000; k++) {
+        /* Jittered timestamps: 1000 +- 150 us. */
+        uint32_t dt = 1000u + (uint32_t)(vt_rng_u64(&r) % 301u) - 150u;
+        vsr_imu_sample s = send(&se, w, dt);
+        if (k == 0) t0 = s.time_us;
+        if (LAST.seq != s.seq || LAST.sample_time_us != s.time_us) bad++;
+        double e = rq_angle_between(truth_const(c.q0_nb, w, (double)(s.time_us - t0) * 1e-6), rq_of(LAST.q_nb));
+        if (e > worst) worst = e;
+        if (k > 0 && fabs((double)LAST.dt_s - dt * 1e-6) > 1e-9) bad++;
+        if (k >= 21 && LAST.status != VSR_NODE_VALID) bad++;
+        if (k < 20 && LAST.status != VSR_NODE_INVALID) bad++;   /* start-up: healthy_n = 20 */
+    }
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(bad == 0 && NREC == 3000 && NONFINITE == 0);
+    VT_LE(worst, 2e-5);
+    vt_measure("classic_const_rate_3s_err", worst, "rad");
+    VT_CHECK(h->samples_in == 3000 && h->samples_ok == 3000 && h->samples_lost == 0 && h->gaps_bridged == 0);
+    VT_CHECK(h->period_us >= 850u && h->period_us <= 1000u);   /* learned: shortest of the first 8 intervals */
+    VT_CHECK(h->can.frames_rx == se.frames && h->can.frames_used == se.frames && h->invalid_periods == 0);
+    VT_NEAR(LAST.rate_b.y, w.y, 1e-7);
+    status_checks_health();
+}
+
+static void fd_constant_rate(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_DELTA);
+    VT_CHECK(c.method == VSR_ATT_CONING2 && c.can.kind == VSR_IMU_DELTA);
+    c.q0_nb = generic_q0();
+    c.period_us = 500;
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_DELTA, 1ull << 40, 0xFFFFFFFFu - 1000u);   /* u32 seq wraps too */
+    /* An increment that is an exact multiple of 1e-9 rad: 0.4 mrad etc. */
+    vsr_vec3 w = v3(0.8f, -0.3f, 1.2f);
+    double worst = 0;
+    int bad = 0;
+    vsr_imu_sample s0 = vsr_imu_sample_default(VSR_IMU_DELTA);
+    for (int k = 0; k < 3000; k++) {
+        vsr_imu_sample s = send(&se, w, 500u);
+        if (k == 0) s0 = s;
+        vsr_vec3 dth = LAST.sample.dtheta_b;   /* what the wire carried */
+        /* q0 is the attitude at the first sample: k increments since. */
+        double e = rq_angle_between(truth_fd(c.q0_nb, dth, (double)k), rq_of(LAST.q_nb));
+        if (e > worst) worst = e;
+        if (LAST.seq != s.seq) bad++;
+    }
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(bad == 0 && NREC == 3000 && NONFINITE == 0);
+    VT_LE(worst, 2e-5);
+    vt_measure("fd_const_rate_1.5s_err", worst, "rad");
+    VT_CHECK(h->samples_ok == 3000 && h->samples_lost == 0 && h->period_us == 500u);
+    VT_CHECK(LAST.status == VSR_NODE_VALID && LAST.sample_time_us == s0.time_us + 2999u * 500u);
+    VT_NEAR(LAST.rate_b.z, 1.2, 1e-5);
+}
+
+/* ---- gaps --------------------------------------------------------------- */
+
+static void gaps(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        c.q0_nb = generic_q0();
+        c.period_us = 1000;
+        reset(&c);
+        sensor se = sensor_make(kd, 50000u, 7);
+        vsr_vec3 w = exact_rate(300, 200, -100);
+        int bad = 0;
+        uint64_t t0 = 0;
+        for (int k = 0; k < 40; k++) { vsr_imu_sample s = send(&se, w, 1000u); if (k == 0) t0 = s.time_us; }
+        VT_CHECK(LAST.status == VSR_NODE_VALID);
+        /* Three samples never arrive: bridged, DEGRADED for healthy_n samples. */
+        for (int k = 0; k < 3; k++) (void)next_sample(&se, w, 1000u);
+        vsr_imu_sample s = send(&se, w, 1000u);
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        VT_CHECK(h->gaps_bridged == 1 && h->samples_lost == 3 && LAST.bridged == 3);
+        VT_CHECK(LAST.status == VSR_NODE_DEGRADED && LAST.integrated);
+        VT_NEAR(LAST.dt_s, 0.004, 1e-9);
+        /* Constant rate: bridging loses nothing. */
+        double T = (double)(s.time_us - t0) * 1e-6;
+        rq truth = kind ? truth_fd(c.q0_nb, LAST.sample.dtheta_b, 43.0) : truth_const(c.q0_nb, w, T);
+        VT_LE(rq_angle_between(truth, rq_of(LAST.q_nb)), 1e-5);
+        for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_DEGRADED) bad++; }
+        send(&se, w, 1000u);
+        VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
+
+        /* Fifty missing: a long gap, not integrated across (classic), INVALID
+         * until healthy_n healthy samples. */
+        vsr_quat before = LAST.q_nb;
+        for (int k = 0; k < 50; k++) (void)next_sample(&se, w, 1000u);
+        send(&se, w, 1000u);
+        VT_CHECK(h->gaps_long == 1 && h->samples_lost == 53 && h->invalid_periods == 1);
+        VT_CHECK(LAST.status == VSR_NODE_INVALID);
+        if (!kind) VT_CHECK(!LAST.integrated && vsr_quat_angle_between(before, LAST.q_nb) == 0.0f);
+        else VT_LE(vsr_quat_angle_between(before, LAST.q_nb), 1.1 * 0.001 * rv_norm(rv_of(w)));  /* its own increment */
+        bad = 0;
+        for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_INVALID) bad++; }
+        send(&se, w, 1000u);
+        VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
+        /* The long gap lost exactly its own rotation, nothing else: the attitude
+         * equals truth propagated over every interval except the gap. */
+        double Tg = kind ? 50.0 : 0.051;   /* classic: the 51 ms interval is skipped */
+        double Tnow = kind ? 0.0 : (double)(LAST.sample_time_us - t0) * 1e-6 - Tg;
+        rq t2 = kind ? truth_fd(c.q0_nb, LAST.sample.dtheta_b, (double)(LAST.seq - 7u) - Tg)
+                     : truth_const(c.q0_nb, w, Tnow);
+        VT_LE(rq_angle_between(t2, rq_of(LAST.q_nb)), 2e-5);
+        VT_CHECK(NONFINITE == 0 && h->samples_ok == h->samples_in);
+        status_checks_health();
+    }
+}
+
+/* ---- time: u32 wrap, seq wrap, duplicates, backwards, resync ------------ */
+
+static void classic_time_wrap(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.q0_nb = generic_q0();
+    reset(&c);
+    uint64_t t_start = 0xFFFFFFFFull - 20500u;       /* 20.5 ms before the u32 wrap */
+    sensor se = sensor_make(VSR_IMU_RATE, t_start, 65520);   /* seq wraps at 65536 */
+    vsr_vec3 w = exact_rate(-500, 100, 700);
+    int bad = 0;
+    uint64_t t_first = 0;
+    uint32_t seq_first = 0;
+    for (int k = 0; k < 60; k++) {
+        vsr_imu_sample s = send(&se, w, 1000u);
+        if (k == 0) { t_first = LAST.sample_time_us; seq_first = LAST.seq; }
+        /* Unwrapped: sensor time and seq keep counting past 2^32 and 2^16. */
+        if (LAST.sample_time_us != t_start + 1000u * (uint64_t)(k + 1) || LAST.seq != 65520u + (uint32_t)k) bad++;
+        if (LAST.sample.time_us != (s.time_us & 0xFFFFFFFFu)) bad++;
+    }
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(bad == 0 && t_first == t_start + 1000u && seq_first == 65520u);
+    VT_CHECK(h->time_wraps == 1 && h->samples_lost == 0 && h->gaps_bridged == 0 && h->gaps_long == 0);
+    VT_CHECK(h->time_backwards == 0 && LAST.sample_time_us > 0xFFFFFFFFull);
+    rq truth = truth_const(c.q0_nb, w, 0.059);
+    VT_LE(rq_angle_between(truth, rq_of(LAST.q_nb)), 1e-5);
+}
+
+static void duplicates_and_backwards(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1000;
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 10000u, 0);
+    vsr_vec3 w = exact_rate(100, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    unsigned long n0 = NREC;
+
+    /* The same sample again under a new counter: a duplicate sample. */
+    vsr_imu_sample s = next_sample(&se, w, 1000u);
+    push_frames(&se, &s);
+    vsr_quat q1 = LAST.q_nb;
+    s.counter = vsr_can_counter_next(VSR_IMU_RATE, s.counter);
+    se.counter = vsr_can_counter_next(VSR_IMU_RATE, se.counter);
+    push_frames(&se, &s);
+    VT_CHECK(h->dup_samples == 1 && NREC == n0 + 1);
+    /* A sample 5 ms older, new seq: time going backwards, rejected. */
+    vsr_imu_sample b = next_sample(&se, w, 1000u);
+    b.time_us -= 6000u;
+    push_frames(&se, &b);
+    VT_CHECK(h->time_backwards == 1 && NREC == n0 + 1 && vsr_quat_angle_between(q1, vsr_node_attitude(&N)) == 0.0f);
+    /* Same time, new seq: not advancing, rejected as well. */
+    vsr_imu_sample z = next_sample(&se, w, 0u);
+    z.time_us = s.time_us;
+    push_frames(&se, &z);
+    VT_CHECK(h->time_backwards == 2 && NREC == n0 + 1);
+    /* The stream goes on: two seqs were skipped by the rejected ones. */
+    send(&se, w, 1000u);
+    VT_CHECK(NREC == n0 + 2 && LAST.integrated && h->time_backwards == 2 && h->resyncs == 0);
+    VT_CHECK(h->samples_lost == 0 && LAST.bridged == 1);   /* the two rejected seqs arrived: not lost */
+    VT_CHECK(h->samples_in == h->samples_ok + h->dup_samples + h->time_backwards + h->samples_invalid);
+    VT_CHECK(h->can.samples_ok == h->samples_in);
+}
+
+/* One bogus sample far ahead (valid CRC): a long gap; the real stream then
+ * looks "backwards" until resync_n of its samples agree, then it is adopted. */
+static void resync_after_bogus_jump(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        c.period_us = 1000;
+        reset(&c);
+        sensor se = sensor_make(kd, 3000000u, 10);
+        vsr_vec3 w = exact_rate(0, 0, 200);
+        for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+        vsr_imu_sample j = next_sample(&se, w, 1000u);
+        j.time_us += kind ? (1ull << 62) : 0x7FFF0000u;   /* far ahead (classic: still "forward") */
+        push_frames(&se, &j);
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        VT_CHECK(h->gaps_long == 1 && LAST.status == VSR_NODE_INVALID);
+        uint64_t tj = LAST.sample_time_us;
+        for (int k = 0; k < 4; k++) send(&se, w, 1000u);
+        VT_CHECK(h->time_backwards == 4 && h->resyncs == 0 && LAST.sample_time_us == tj);
+        vsr_imu_sample s = send(&se, w, 1000u);
+        VT_CHECK(h->resyncs == 1 && LAST.seq == s.seq && (LAST.sample.time_us == s.time_us || !kind));
+        VT_CHECK(LAST.status == VSR_NODE_INVALID && LAST.sample_time_us < tj);
+        for (int k = 0; k < 20; k++) send(&se, w, 1000u);
+        VT_CHECK(LAST.status == VSR_NODE_VALID && h->time_backwards == 4 && h->gaps_long == 1);
+        VT_CHECK(LAST.sample_time_us == (kind ? s.time_us + 20000u : 3000000u + 1000u * 56u));
+        VT_CHECK(h->samples_in == h->samples_ok + h->dup_samples + h->time_backwards + h->samples_invalid);
+    }
+}
+
+/* ---- stale input, sensor-invalid and clipped samples ------------------ */
+
+static void stale_invalid_clipped(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1000;
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(10, 20, 30);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(vsr_node_get_status(&N) == VSR_NODE_VALID);
+    /* Nothing for 49 ms: fine; 51 ms: stale. */
+    (void)vsr_node_poll(&N, se.rx_us + 49000u - 1000u);
+    VT_CHECK(h->stale_events == 0 && vsr_node_get_status(&N) == VSR_NODE_VALID);
+    (void)vsr_node_poll(&N, se.rx_us + 51000u);
+    VT_CHECK(h->stale_events == 1 && vsr_node_get_status(&N) == VSR_NODE_INVALID && h->invalid_periods == 1);
+    (void)vsr_node_poll(&N, se.rx_us + 90000u);
+    VT_CHECK(h->stale_events == 1);     /* one episode */
+    /* The sensor kept running; 60 samples never reached us: long gap. */
+    for (int k = 0; k < 60; k++) (void)next_sample(&se, w, 1000u);
+    se.rx_us += 60000u;
+    send(&se, w, 1000u);
+    VT_CHECK(h->gaps_long == 1 && h->samples_lost == 60 && LAST.status == VSR_NODE_INVALID && h->invalid_periods == 1);
+    for (int k = 0; k < 20; k++) send(&se, w, 1000u);
+    VT_CHECK(LAST.status == VSR_NODE_VALID);
+
+    /* Sensor fault flag: recorded, not integrated, next sample bridges; not lost. */
+    vsr_quat q = LAST.q_nb;
+    vsr_imu_sample f = next_sample(&se, w, 1000u);
+    f.flags = VSR_IMU_F_FAULT;
+    push_frames(&se, &f);
+    VT_CHECK(h->samples_invalid == 1 && !LAST.integrated && LAST.status == VSR_NODE_DEGRADED);
+    VT_CHECK(vsr_quat_angle_between(q, LAST.q_nb) == 0.0f && LAST.seq == f.seq);
+    vsr_imu_sample g = next_sample(&se, w, 1000u);
+    g.valid = VSR_IMU_VALID_ACCEL;   /* gyro invalid */
+    push_frames(&se, &g);
+    VT_CHECK(h->samples_invalid == 2);
+    send(&se, w, 1000u);
+    VT_CHECK(h->samples_lost == 60 && h->gaps_bridged == 1 && LAST.bridged == 2 && LAST.integrated);
+    VT_NEAR(LAST.dt_s, 0.003, 1e-9);
+
+    /* A clipped gyro: integrated, DEGRADED, counted. */
+    for (int k = 0; k < 25; k++) send(&se, w, 1000u);
+    VT_CHECK(LAST.status == VSR_NODE_VALID);
+    send(&se, v3(40.0f, 0.0f, 0.0f), 1000u);
+    VT_CHECK(h->samples_clipped == 1 && LAST.status == VSR_NODE_DEGRADED && LAST.integrated);
+    VT_CHECK(h->samples_in == h->samples_ok + h->dup_samples + h->time_backwards + h->samples_invalid);
+    status_checks_health();
+}
+
+/* ---- reordering and interleaving at node level ------------------------ */
+
+static void reorder_interleave(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.q0_nb = generic_q0();
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(-200, 600, 50);
+    vsr_can_frame foreign;
+    foreign.id = 0x7E8; foreign.len = 8; foreign.flags = 0;
+    for (int i = 0; i < 64; i++) foreign.data[i] = 0xAA;
+    int bad = 0;
+    uint32_t seq_expect = 0;
+    for (int k = 0; k < 200; k += 2) {
+        vsr_imu_sample a = next_sample(&se, w, 1000u), b = next_sample(&se, w, 1000u);
+        vsr_can_frame fa[4], fb[4];
+        vsr_can_encode_classic(&se.ids, &a, fa);
+        vsr_can_encode_classic(&se.ids, &b, fb);
+        /* b's TIME and GYRO overtake a's ACCEL (mailbox priority), foreign
+         * frames in between. */
+        const vsr_can_frame *order[7] = {&fa[0], &fa[1], &fb[0], &foreign, &fb[1], &fa[2], &fb[2]};
+        for (int i = 0; i < 7; i++) {
+            (void)vsr_node_push_frame(&N, order[i], se.rx_us += 150u);
+            vsr_node_output o;
+            while (vsr_node_pop_output(&N, &o)) {
+                if (o.seq != seq_expect++) bad++;
+                LAST = o;
+            }
+        }
+    }
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(bad == 0 && seq_expect == 200);
+    VT_CHECK(h->time_backwards == 0 && h->samples_lost == 0 && h->can.unknown_id == 100 && h->can.incomplete_frames == 0);
+    VT_LE(rq_angle_between(truth_const(c.q0_nb, w, 0.199), rq_of(LAST.q_nb)), 1e-5);
+}
+
+/* ---- accounting under faults ------------------------------------------- */
+
+/* A sender with faults: frames dropped, corrupted, duplicated, error frames,
+ * foreign traffic. Every frame sent is received and ends in exactly one
+ * class; every sample sent is either accepted or counted lost. */
+static void accounting_under_faults(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        reset(&c);
+        sensor se = sensor_make(kd, 123456u, 0);
+        vt_rng r = vt_rng_make(31 + (unsigned)kind);
+        vsr_vec3 w = exact_rate(50, -60, 70);
+        uint32_t sent_frames = 0, dropped = 0;
+        const uint32_t NS = 5000;
+        for (uint32_t k = 0; k < NS; k++) {
+            vsr_imu_sample s = next_sample(&se, w, 1000u);
+            s.has_mag = kd == VSR_IMU_RATE && (k % 10u) == 0;
+            vsr_can_frame f[4];
+            size_t n = 1;
+            if (kd == VSR_IMU_DELTA) vsr_can_encode_fd(&se.ids, &s, &f[0]);
+            else n = vsr_can_encode_classic(&se.ids, &s, f);
+            if (k == NS - 1) n = kd == VSR_IMU_DELTA ? 1 : 3;   /* the last one arrives whole */
+            for (size_t i = 0; i < n; i++) {
+                uint64_t x = vt_rng_u64(&r);
+                if (k > 0 && k < NS - 1 && (x % 100u) == 0) { dropped++; continue; }           /* lost on the bus */
+                vsr_can_frame g = f[i];
+                if (k > 0 && k < NS - 1 && (x % 100u) == 1) g.data[(x >> 8) % 8u] ^= 0x04;      /* corrupted */
+                (void)vsr_node_push_frame(&N, &g, se.rx_us += 100u); sent_frames++;
+                if ((x % 100u) == 2) { (void)vsr_node_push_frame(&N, &g, se.rx_us += 10u); sent_frames++; }  /* repeated */
+                if ((x % 50u) == 3) {
+                    vsr_can_frame e = g; e.flags = VSR_CAN_FLAG_ERR; e.len = 8;
+                    (void)vsr_node_push_frame(&N, &e, se.rx_us += 10u); sent_frames++;
+                }
+                if ((x % 7u) == 4) {
+                    vsr_can_frame o = g; o.id = 0x321; o.flags = 0; o.len = 8;
+                    (void)vsr_node_push_frame(&N, &o, se.rx_us += 10u); sent_frames++;
+                }
+            }
+            se.rx_us += 500u;
+            drain_out();
+        }
+        (void)vsr_node_poll(&N, se.rx_us + 100000u);
+        drain_out();
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        const vsr_can_asm_stats *st = &h->can;
+        VT_CHECK(st->frames_rx == sent_frames);
+        VT_CHECK(st->frames_rx == st->frames_used + vsr_can_asm_rejected(st) + st->frames_pending);
+        VT_CHECK(st->frames_pending == 0);
+        VT_CHECK(st->samples_ok == h->samples_in);
+        VT_CHECK(h->samples_in == h->samples_ok + h->dup_samples + h->time_backwards + h->samples_invalid);
+        /* Samples: every one sent is accepted or counted lost. */
+        VT_CHECK(h->samples_ok + h->samples_lost == NS);
+        VT_CHECK(h->dup_samples == 0 && h->time_backwards == 0 && NONFINITE == 0);
+        VT_CHECK(st->bad_crc > 0 && st->duplicates > 0 && st->err_frames > 0 && st->unknown_id > 0);
+        VT_CHECK(dropped > 0 && h->samples_lost > 0 && h->gaps_bridged > 0);
+        if (!kind) VT_CHECK(st->incomplete_samples > 0);
+        vt_measure(kind ? "fd_faults_samples_lost" : "classic_faults_samples_lost", h->samples_lost, "samples");
+        status_checks_health();
+    }
+}
+
+/* ---- garbage: any frames, any times, never NaN, books balance --------- */
+
+static void garbage(void)
+{
+    vt_rng r = vt_rng_make(41);
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        reset(&c);
+        vsr_can_ids ids = vsr_can_ids_default();
+        uint64_t rx = 0;
+        uint32_t pushed = 0;
+        for (int k = 0; k < 20000; k++) {
+            uint64_t x = vt_rng_u64(&r);
+            vsr_can_frame g;
+            if ((x & 3u) != 0) {
+                /* A well-formed sample with hostile fields: random time/seq/
+                 * counter/flags/validity, huge values, time jumps and wraps. */
+                vsr_imu_sample s = vsr_imu_sample_default(kd);
+                uint64_t y = vt_rng_u64(&r);
+                s.time_us = (y & 1u) ? y : (uint64_t)k * 1000u + (y >> 60);
+                s.seq = (y & 2u) ? (uint32_t)(y >> 32) : (uint32_t)k;
+                s.counter = (uint8_t)((y & 4u) ? (y >> 24) : (uint64_t)k);
+                s.flags = (uint8_t)(y >> 40);
+                s.valid = (uint8_t)((y & 8u) ? (y >> 48) : 7u);
+                s.clip = (uint16_t)(y >> 52);
+                s.gyro_b = v3((float)vt_rng_uniform(&r, -40, 40), (float)vt_rng_uniform(&r, -40, 40), 0.0f);
+                s.dtheta_b = v3((float)vt_rng_uniform(&r, -3, 3), 0.1f, (float)vt_rng_uniform(&r, -3, 3));
+                vsr_can_frame f[4];
+                size_t n = 1;
+                if ((y & 16u) == 0) vsr_can_encode_fd(&ids, &s, &f[0]);
+                else n = vsr_can_encode_classic(&ids, &s, f);
+                for (size_t i = 0; i < n; i++) {
+                    if ((vt_rng_u64(&r) & 7u) == 0) continue;
+                    uint64_t t = (y & 0x7000u) == 0x7000u ? vt_rng_u64(&r) : (rx += 37u);
+                    (void)vsr_node_push_frame(&N, &f[i], t); pushed++;
+                }
+            } else {
+                g.id = (uint32_t)((x >> 8) % 0x900u);
+                g.len = (uint8_t)(x >> 20);
+                g.flags = (uint8_t)((x >> 28) & (x >> 36));
+                for (int b = 0; b < 64; b++) g.data[b] = (uint8_t)vt_rng_u64(&r);
+                if (x & 0x40u) vsr_can_seal(&g);
+                (void)vsr_node_push_frame(&N, &g, rx += 11u); pushed++;
+            }
+            if ((x & 0xFF0000u) == 0) (void)vsr_node_poll(&N, rx += 100000u);
+            drain_out();
+            vsr_quat q = vsr_node_attitude(&N);
+            if (!vsr_quat_is_finite(q)) NONFINITE++;
+        }
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        const vsr_can_asm_stats *st = &h->can;
+        VT_CHECK(NONFINITE == 0 && h->numeric_faults == 0);
+        VT_CHECK(st->frames_rx == pushed);
+        VT_CHECK(st->frames_rx == st->frames_used + vsr_can_asm_rejected(st) + st->frames_pending);
+        VT_CHECK(h->samples_in == h->samples_ok + h->dup_samples + h->time_backwards + h->samples_invalid);
+        VT_CHECK(st->samples_ok == h->samples_in + (uint32_t)vsr_can_asm_ready(&N.can));
+        VT_CHECK(h->samples_ok > 100 && h->time_backwards > 0 && h->gaps_long > 0);
+        VT_CHECK(fabs(rq_norm(rq_of(vsr_node_attitude(&N))) - 1.0) < 1e-5);
+    }
+}
+
+/* ---- API corners --------------------------------------------------------- */
+
+static void api_corners(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.q0_nb = vsr_quat_make(0.0f, 0.0f, 0.0f, 0.0f);
+    VT_CHECK(!vsr_node_init(&N, &c));
+    VT_CHECK(vsr_quat_angle_between(vsr_node_attitude(&N), vsr_quat_identity()) == 0.0f);
+    c = vsr_node_config_default(VSR_IMU_RATE);
+    c.q0_nb = vsr_quat_make(2.0f, 0.0f, 0.0f, 0.0f);   /* normalised */
+    VT_CHECK(vsr_node_init(&N, &c) && vsr_node_attitude(&N).w == 1.0f);
+    c.can.ids.fd_id = c.can.ids.classic_base + 1u;
+    VT_CHECK(!vsr_node_init(&N, &c));
+    VT_CHECK(vsr_node_init(&N, NULL) && N.cfg.can.kind == VSR_IMU_RATE);
+    VT_CHECK(vsr_node_latest(&N) == NULL && vsr_node_get_status(&N) == VSR_NODE_INVALID);
+
+    vsr_quat q = vsr_quat_normalize(vsr_quat_make(1.0f, 2.0f, 3.0f, 4.0f));
+    VT_CHECK(vsr_node_set_attitude(&N, vsr_quat_scale(q, 3.0f)));
+    VT_LE(vsr_quat_angle_between(vsr_node_attitude(&N), q), 1e-6);
+    VT_CHECK(!vsr_node_set_attitude(&N, vsr_quat_make(NAN, 0.0f, 0.0f, 1.0f)));
+    VT_CHECK(!vsr_node_set_attitude(&N, vsr_quat_make(0.0f, 0.0f, 0.0f, 0.0f)));
+    VT_LE(vsr_quat_angle_between(vsr_node_attitude(&N), q), 1e-6);
+
+    /* Records nobody pops: the oldest are dropped and counted. */
+    sensor se = sensor_make(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 10; k++) {
+        vsr_imu_sample s = next_sample(&se, exact_rate(1, 2, 3), 1000u);
+        vsr_can_frame f[4];
+        size_t n = vsr_can_encode_classic(&se.ids, &s, f);
+        for (size_t i = 0; i < n; i++) (void)vsr_node_push_frame(&N, &f[i], se.rx_us += 300u);
+    }
+    VT_CHECK(vsr_node_outputs_ready(&N) == VSR_NODE_QUEUE && vsr_node_get_health(&N)->output_overruns == 10u - VSR_NODE_QUEUE);
+    vsr_node_output o;
+    VT_CHECK(vsr_node_pop_output(&N, &o) && o.seq == 10u - VSR_NODE_QUEUE);
+    VT_CHECK(vsr_node_latest(&N) != NULL && vsr_node_latest(&N)->seq == 9u);
+    int names = 0;
+    for (int s = 0; s <= 2; s++) if (vsr_node_status_name((vsr_node_status)s)[0] == '?') names++;
+    VT_CHECK(names == 0 && VSR_NODE_VALID == 0 && VSR_NODE_DEGRADED == 1 && VSR_NODE_INVALID == 2);
+}
+
+void suite_node(void)
+{
+    classic_constant_rate();
+    fd_constant_rate();
+    gaps();
+    classic_time_wrap();
+    duplicates_and_backwards();
+    resync_after_bogus_jump();
+    stale_invalid_clipped();
+    reorder_interleave();
+    accounting_under_faults();
+    garbage();
+    api_corners();
+}
