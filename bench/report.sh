@@ -50,7 +50,7 @@ cg_rows() {
 # and averaged; the integrator's samples as one back-to-back stream, per sample.
 mca_rows() {
   mkdir -p "$D/mca"
-  rm -f "$D"/mca/*.s "$D"/mca/*.err
+  rm -f "$D"/mca/*.s "$D"/mca/*.out "$D"/mca/*.err "$D"/mca/sums
   gawk -v dir="$D/mca" '
     FILENAME ~ /trace\.txt$/ { if ($1 == "trace") stream[$2 + 1] = ($3 ~ /^att_/); next }
     FILENAME ~ /trace\.sym$/ { if ($2 ~ /^[Tt]$/) { a = sprintf("%08x", strtonum("0x" $1)); entry[a] = 1; if ($3 == "bench_row_done") marker = a }; next }
@@ -96,17 +96,62 @@ mca_rows() {
     END { for (k in calls) printf "tr\t%d\t%d\t%d\n", k - 1, calls[k], n[k] }
   ' "$D/trace.txt" "$D/trace.sym" "$D/trace.dis" "$D/trace.log" > "$D/mca/trace.tsv"
   local k calls ins f sum c
+  for f in "$D"/mca/*.s; do echo ".Lend:" >> "$f"; done
+  # One llvm-mca per distinct instruction stream (most calls repeat a path), two at a time.
+  md5sum "$D"/mca/*.s > "$D/mca/sums"
+  gawk '!seen[$1]++ { print $2 }' "$D/mca/sums" | xargs -P 2 -I{} sh -c \
+    '"$0" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$1" > "$1.out" 2> "$1.err"' "$MCA" {} || true
+  gawk '{ if ($1 in first) print first[$1], $2; else first[$1] = $2 }' "$D/mca/sums" |
+    while read -r a b; do cp "$a.out" "$b.out"; done
   while IFS=$'\t' read -r _ k calls ins; do
     sum=0
     for f in "$D/mca/$k".*.s; do
-      echo ".Lend:" >> "$f"
-      c=$("$MCA" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$f" 2>>"$D/mca/$k.err" |
-          gawk '/^Total Cycles:/ { print $3 }') || true
+      c=$(gawk '/^Total Cycles:/ { print $3 }' "$f.out")
       [ -n "$c" ] || { sum=; break; }
       sum=$((sum + c))
     done
     printf 'tr\t%s\t%s\t%s\t%s\n' "$k" "$calls" "$ins" "${sum:-?}"
   done < "$D/mca/trace.tsv"
+}
+
+# ---- compiler flags: static code of a few routines under each flag set ----
+# $D/flags/<n>.flags holds the flags, $D/flags/<n>.dis objdump of quat.o + rotate.o.
+flags_table() {
+  [ -d "$D/flags" ] || return 0
+  echo
+  echo "## Compiler flags (Cortex-M4F, gcc -std=c99 -O2, static code of the external copies)"
+  echo
+  echo "| flags | quat_mul | quat_rotate | quat_normalize | quat_norm |"
+  echo "|---|---|---|---|---|"
+  local f
+  for f in "$D"/flags/*.flags; do
+    gawk -v flags="$(cat "$f")" '
+      /^[0-9a-f]+ <vsr_[a-z0-9_]+>:$/ { fn = $2; gsub(/[<>:]/, "", fn); next }
+      /^$/ { fn = ""; next }
+      fn != "" && /^ +[0-9a-f]+:\t/ {
+        if ($0 ~ /\tnop$/) next
+        n[fn]++
+        if ($0 ~ /\tvf[mn]/) fma[fn]++
+        if (match($0, /<(sqrtf|sinf|cosf|__errno)[^>]*>/)) call[fn] = call[fn] " " substr($0, RSTART + 1, RLENGTH - 2)
+      }
+      function cell(f) { return n[f] " instr, " (fma[f] + 0) " vfma" (call[f] != "" ? ", calls" call[f] : "") }
+      END { printf "| `%s` | %s | %s | %s | %s |\n", flags == "" ? "(none)" : flags,
+              cell("vsr_quat_mul"), cell("vsr_quat_rotate"), cell("vsr_quat_normalize"), cell("vsr_quat_norm") }' "${f%.flags}.dis"
+  done
+  cat <<'TXT'
+
+Decision: the library is built with `-ffp-contract=fast -fno-math-errno` (LIB_FLAGS, the CMake target's
+private options), and firmware that compiles the sources itself should use both. `-std=c99` puts gcc
+in ISO mode, which turns FMA contraction off: without `-ffp-contract=fast` the product is 12 separate
+multiplies and adds more (and rounds twice per term). Without `-fno-math-errno` every `sqrtf` is a
+`vsqrt` plus a compare and a cold call to the libm `sqrtf` that sets errno; the library never reads
+errno (its inputs are checked instead). Neither flag changes a result the tests accept: contraction
+only removes roundings, and the same error bounds pass both ways, uncontracted on the x86-64 host
+(no FMA instructions at gcc's default -march) and contracted on the Cortex-M4F (`make test-target`).
+Code whose roundings must stay exactly as written (the integrator's TwoSum) uses additions only,
+which contraction cannot touch. `-ffast-math` is not recommended: the library
+relies on NaN/Inf checks (`isfinite`) and on the order of its compensated sums, which it would break.
+TXT
 }
 
 # ---- the table ----
@@ -196,3 +241,4 @@ mca_rows() {
     if (cyc == "" || cyc + 0 > cmax + 0.05) ok = "NO"
     printf "| %s | %s | %s | %s | %s |\n", r, text, f1(ins), f1(cyc), ok
   }'
+flags_table

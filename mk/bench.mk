@@ -15,7 +15,14 @@ BENCH_TGT_RT := $(BUILD)/target/tests/target/startup.o $(BUILD)/target/tests/tar
 # the inputs per block; QEMU is deterministic, so 3 blocks suffice.
 BENCH_M4F_DEFS := -DBENCH_PASSES=16 -DBENCH_REPS=3
 
-.PHONY: bench bench-deps
+# The flag sets compared in the report's "Compiler flags" section.
+BENCH_FLAGSETS := none contract errno both
+BENCH_FLAGS_none     :=
+BENCH_FLAGS_contract := -ffp-contract=fast
+BENCH_FLAGS_errno    := -fno-math-errno
+BENCH_FLAGS_both     := -ffp-contract=fast -fno-math-errno
+
+.PHONY: bench bench-deps bench-flags
 bench-deps:
 	@$(APT) $(BENCH_PKGS)
 
@@ -33,7 +40,18 @@ $(BENCH)/trace-m4f.elf: bench/bench.c $(BENCH_TGT_LIB) $(BENCH_TGT_RT) $(wildcar
 	$(ARM_CC) $(M4F_ARCH) $(BENCH_CFLAGS) -DBENCH_TRACE -c $< -o $(BENCH)/trace-m4f.o
 	$(ARM_CC) $(TGT_LDFLAGS) -o $@ $(BENCH)/trace-m4f.o $(BENCH_TGT_RT) $(BENCH_TGT_LIB) -lm
 
-bench: $(BENCH)/host $(BENCH)/bench-m4f.elf $(BENCH)/trace-m4f.elf
+bench-flags: | bench-deps
+	@mkdir -p $(BENCH)/flags
+	@set -e; i=0; for k in $(BENCH_FLAGSETS); do \
+	  case $$k in none) f="$(BENCH_FLAGS_none)";; contract) f="$(BENCH_FLAGS_contract)";; \
+	    errno) f="$(BENCH_FLAGS_errno)";; both) f="$(BENCH_FLAGS_both)";; esac; \
+	  echo "$$f" > $(BENCH)/flags/$$i.flags; : > $(BENCH)/flags/$$i.dis; \
+	  for src in src/quat.c src/rotate.c; do \
+	    $(ARM_CC) $(M4F_ARCH) -std=c99 -O2 $$f $(CPPFLAGS) -c $$src -o $(BENCH)/flags/$$i.o; \
+	    arm-none-eabi-objdump -d --no-show-raw-insn $(BENCH)/flags/$$i.o >> $(BENCH)/flags/$$i.dis; \
+	  done; i=$$((i + 1)); done
+
+bench: $(BENCH)/host $(BENCH)/bench-m4f.elf $(BENCH)/trace-m4f.elf bench-flags
 	@echo "bench: host (rdtsc)"; $(BENCH)/host > $(BENCH)/host.txt
 	@echo "bench: host under valgrind --tool=callgrind"; rm -rf $(BENCH)/cg; mkdir -p $(BENCH)/cg
 	@valgrind --tool=callgrind --callgrind-out-file=$(BENCH)/cg/cg.out --dump-after=bench_row_done \
