@@ -86,7 +86,7 @@ $(TEL_PUBLISH): tools/tests/tel_publish.c $(TELEMETRY_OBJS) host_sim/telemetry.h
 test-tools: $(VENV_STAMP) $(LCMGEN_PY_STAMP) $(LCMGEN_JAR) $(TEL_PUBLISH)
 	@$(APT) iproute2 xvfb x11-utils
 	@$(PY) tools/tests/test_tools.py --tel-publish $(TEL_PUBLISH) \
-	  --lcm-logger $(LCM_LOGGER) --log $(TOOLS_TEST_LOG) --workdir $(TOOLS_TEST)
+	  --lcm-logger $(LCM_LOGGER) --lcm-logplayer $(LCM_LOGPLAYER) --log $(TOOLS_TEST_LOG) --workdir $(TOOLS_TEST)
 
 # Regenerates the committed synthetic log (real LCM + lcm-logger in a netns).
 tools-test-log: $(VENV_STAMP) $(LCMGEN_PY_STAMP)

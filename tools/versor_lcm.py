@@ -13,6 +13,7 @@
 
 import math
 import os
+import shutil
 import subprocess
 import sys
 
@@ -41,16 +42,19 @@ LCMTYPES_DIR = os.path.join(ROOT, "tools", "lcmtypes")
 
 
 def _ensure_types():
-    """Generates the Python types (make's rule) when missing or older than a .lcm file."""
+    """Generates the Python types when missing or older than a .lcm file: the same
+    lcm-gen call as mk/lcm.mk's rule, so the tools work without a make run."""
     stamp = os.path.join(LCMGEN_PY, "versor", ".stamp")
-    newest = max((os.path.getmtime(os.path.join(LCMTYPES_DIR, f))
-                  for f in os.listdir(LCMTYPES_DIR) if f.endswith(".lcm")), default=0.0)
+    types = sorted(os.path.join(LCMTYPES_DIR, f) for f in os.listdir(LCMTYPES_DIR) if f.endswith(".lcm"))
+    newest = max((os.path.getmtime(f) for f in types), default=0.0)
     if "VERSOR_LCMGEN_PY" not in os.environ and (
             not os.path.exists(stamp) or os.path.getmtime(stamp) < newest):
-        sys.stderr.write("versor: generating the LCM Python types (make lcmgen)\n")
-        rel = os.path.relpath(stamp, ROOT)
-        subprocess.run(["make", "-C", ROOT, "--no-print-directory", "-s", rel], check=True,
-                       stdout=sys.stderr)
+        gen = os.path.join(VENV, "lcm-prefix", "bin", "lcm-gen")
+        sys.stderr.write("versor: generating the LCM Python types into %s\n" % LCMGEN_PY)
+        shutil.rmtree(os.path.join(LCMGEN_PY, "versor"), ignore_errors=True)
+        os.makedirs(LCMGEN_PY, exist_ok=True)
+        subprocess.run([gen, "-p", "--ppath", LCMGEN_PY] + types, check=True)
+        open(stamp, "w").close()
     if LCMGEN_PY not in sys.path:
         sys.path.insert(0, LCMGEN_PY)
 

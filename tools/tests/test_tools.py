@@ -8,6 +8,7 @@ LCM traffic stays there, then checks:
     one record of each type, a Python subscriber checks every field;
   - versor-monitor --once on the live bus while tel_publish runs;
   - a fresh synthetic run recorded by the real lcm-logger (make-test-log.py);
+  - lcm-logplayer replays the committed log to versor-monitor --once;
   - on that fresh log and on the committed tests/data/tools-test.lcmlog:
     versor-monitor --log, lcmlog2csv (joined and --channels) and plot-run,
     checked for content: row counts, joined fraction, finite unit
@@ -192,6 +193,39 @@ def make_fresh_log(workdir, lcm_logger):
     check("make-test-log.py records a log with lcm-logger", r.returncode == 0 and os.path.exists(out),
           (r.stdout + r.stderr).strip())
     return out
+
+
+def test_replay(log, lcm_logplayer):
+    print("lcm-logplayer replay watched by versor-monitor --once")
+    speed = 2.0
+    t_first = t_last = None
+    for ts, _, _ in V.read_log(log):
+        t_first = ts if t_first is None else t_first
+        t_last = ts
+    replay_s = (t_last - t_first) * 1e-6 / speed if t_first is not None else 0.0
+    settle = replay_s + 2.0
+    mon = subprocess.Popen([PY, os.path.join(TOOLS, "versor-monitor"), "--once", "--timeout", "20",
+                            "--settle", "%.1f" % settle], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    time.sleep(1.0)
+    play = subprocess.run([lcm_logplayer, "-s", str(speed), log], capture_output=True, text=True,
+                          timeout=replay_s + 60)
+    try:
+        out, err = mon.communicate(timeout=settle + 30)
+    except subprocess.TimeoutExpired:
+        mon.kill()
+        out, err = mon.communicate()
+    counts, sim, n_att, joinable = log_facts(log)
+    check("lcm-logplayer replays the log", play.returncode == 0, play.stderr.strip())
+    m = re.search(r"messages      : attitude (\d+) ", out)
+    check("monitor receives every replayed attitude (%d)" % n_att,
+          mon.returncode == 0 and m is not None and int(m.group(1)) == n_att, (m.group(0) if m else out) + err)
+    m = re.search(r"error \(deg\)   : last ([0-9.]+).*joined (\d+)", out)
+    check("monitor joins the replayed truth (%d pairs)" % joinable,
+          m is not None and int(m.group(2)) == joinable, m.group(0) if m else out)
+    if sim is not None and sim.scenario == MTL.SCENARIO and m:
+        check("replayed error = the known perturbation",
+              near(float(m.group(1)), math.degrees(MTL.PERTURB_RAD), 2e-5), m.group(0))
 
 
 # ---- recorded logs ---------------------------------------------------------
@@ -417,6 +451,7 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--tel-publish", required=True, help="the built tools/tests/tel_publish.c")
     ap.add_argument("--lcm-logger", required=True)
+    ap.add_argument("--lcm-logplayer", required=True)
     ap.add_argument("--log", required=True, help="committed recorded log to check")
     ap.add_argument("--workdir", required=True)
     args = ap.parse_args()
@@ -432,6 +467,7 @@ def main():
     if os.path.exists(fresh):
         test_log(fresh, args.workdir, "fresh")
     test_log(os.path.abspath(args.log), args.workdir, "committed")
+    test_replay(os.path.abspath(args.log), args.lcm_logplayer)
     test_failures(args.workdir)
     test_lcm_spy(tel, args.workdir)
     print("%d passed, %d failed" % (passed, failed))
