@@ -230,10 +230,11 @@ TXT
     print "  4096 times minus the same loop calling an empty function of the same signature, plus that"
     print "  function'"'"'s own straight-line instructions. Includes the return, not the caller'"'"'s argument moves."
     print "- **M4F cycles/call**: `llvm-mca-14 -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1` on the"
-    print "  instruction stream QEMU actually executed (`-singlestep -d exec`) for 8 inputs (integrator: 128"
-    print "  samples), callees such as sinf included, divided by the calls. A static model: it does not know"
-    print "  flash wait states or the branch-taken refill, so a board can be slower; DWT CYCCNT on a board is"
-    print "  the truth (the same bench.c prints it there)."
+    print "  instruction stream QEMU actually executed (`-singlestep -d exec`), callees such as sinf included:"
+    print "  each of 8 calls modelled from an empty pipeline and averaged; the integrator'"'"'s 128 samples as one"
+    print "  back-to-back stream, per sample. Calls are modelled as the branches they are (llvm-mca would"
+    print "  charge 100 cycles). A static model: no flash wait states, no branch-taken refill, so a board"
+    print "  can be slower; DWT CYCCNT on a board is the truth (the same bench.c prints it there)."
   }
   function tgt(r, imax, cmax, text,   ins, cyc, ok) {
     ins = m4_ins(r); cyc = m4_cyc(r); ok = "yes"
