@@ -114,6 +114,9 @@ static vsr_quat generic_q0(void)
     return vsr_quat_normalize(vsr_quat_make(0.3f, -0.5f, 0.7f, 0.4f));
 }
 
+/* The very same attitude (not merely close): nothing was integrated. */
+static bool same_q(vsr_quat a, vsr_quat b) { return a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z; }
+
 static void status_checks_health(void)
 {
     VT_CHECK(vsr_node_get_health(&N)->status == vsr_node_get_status(&N));
@@ -225,7 +228,7 @@ static void gaps(void)
         send(&se, w, 1000u);
         VT_CHECK(h->gaps_long == 1 && h->samples_lost == 53 && h->invalid_periods == 1);
         VT_CHECK(LAST.status == VSR_NODE_INVALID);
-        if (!kind) VT_CHECK(!LAST.integrated && vsr_quat_angle_between(before, LAST.q_nb) == 0.0f);
+        if (!kind) VT_CHECK(!LAST.integrated && same_q(before, LAST.q_nb));
         else VT_LE(vsr_quat_angle_between(before, LAST.q_nb), 1.1 * 0.001 * rv_norm(rv_of(w)));  /* its own increment */
         bad = 0;
         for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_INVALID) bad++; }
@@ -294,7 +297,7 @@ static void duplicates_and_backwards(void)
     vsr_imu_sample b = next_sample(&se, w, 1000u);
     b.time_us -= 6000u;
     push_frames(&se, &b);
-    VT_CHECK(h->time_backwards == 1 && NREC == n0 + 1 && vsr_quat_angle_between(q1, vsr_node_attitude(&N)) == 0.0f);
+    VT_CHECK(h->time_backwards == 1 && NREC == n0 + 1 && same_q(q1, vsr_node_attitude(&N)));
     /* Same time, new seq: not advancing, rejected as well. */
     vsr_imu_sample z = next_sample(&se, w, 0u);
     z.time_us = s.time_us;
@@ -371,7 +374,7 @@ static void stale_invalid_clipped(void)
     f.flags = VSR_IMU_F_FAULT;
     push_frames(&se, &f);
     VT_CHECK(h->samples_invalid == 1 && !LAST.integrated && LAST.status == VSR_NODE_DEGRADED);
-    VT_CHECK(vsr_quat_angle_between(q, LAST.q_nb) == 0.0f && LAST.seq == f.seq);
+    VT_CHECK(same_q(q, LAST.q_nb) && LAST.seq == f.seq);
     vsr_imu_sample g = next_sample(&se, w, 1000u);
     g.valid = VSR_IMU_VALID_ACCEL;   /* gyro invalid */
     push_frames(&se, &g);
@@ -558,7 +561,7 @@ static void api_corners(void)
     vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
     c.q0_nb = vsr_quat_make(0.0f, 0.0f, 0.0f, 0.0f);
     VT_CHECK(!vsr_node_init(&N, &c));
-    VT_CHECK(vsr_quat_angle_between(vsr_node_attitude(&N), vsr_quat_identity()) == 0.0f);
+    VT_CHECK(same_q(vsr_node_attitude(&N), vsr_quat_identity()));
     c = vsr_node_config_default(VSR_IMU_RATE);
     c.q0_nb = vsr_quat_make(2.0f, 0.0f, 0.0f, 0.0f);   /* normalised */
     VT_CHECK(vsr_node_init(&N, &c) && vsr_node_attitude(&N).w == 1.0f);
