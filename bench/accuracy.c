@@ -271,9 +271,9 @@ static dres run_dtheta(const coning *c, vsr_att_method m, long n, bool float_run
 /* ---- 2. rate input -------------------------------------------------------- */
 typedef struct { double drift, err60, err, maxnorm, maxerr_mid; } rres;
 
-/* Rate samples of the coning at t[k] (k = 0..n-1, t[0] = 0: the first sample
- * starts the clock, q0 = truth(0)), each with the time since the previous
- * one; truth at the sample time (vsr_att_get has no latency).
+/* Rate samples of the coning at t[k] (k = 1..n, t[0] = 0 the time of q0 =
+ * truth(0)), each with the time since the previous one; truth at the sample
+ * time (vsr_att_get has no latency).
  * jitter > 0: t[k] = t[k-1] + h (1 + jitter u), u uniform. */
 static rres run_rate(const coning *c, vsr_att_method m, vsr_att_recon rc, long n, double jitter, unsigned seed)
 {
@@ -283,15 +283,15 @@ static rres run_rate(const coning *c, vsr_att_method m, vsr_att_recon rc, long n
     lsq l = { 0 };
     double t = 0.0;
     srand(seed);
-    for (long k = 0; k < n; k++) {
+    for (long k = 1; k <= n; k++) {
         float dt = (float)c->h;
         if (jitter > 0.0) dt = (float)(c->h * (1.0 + jitter * (2.0 * rand() / (double)RAND_MAX - 1.0)));
-        if (k) t += (double)dt;   /* the time the library is told */
+        t += (double)dt;   /* the time the library is told */
         vsr_att_add_rate(&s, dv_to_f(coning_rate(c, t)), dt);
         vsr_quat q = vsr_att_get(&s);
         double nq = dq_norm(dq_of(q));
         if (fabs(nq - 1.0) > r.maxnorm) r.maxnorm = fabs(nq - 1.0);
-        if ((k && k % CHECK_EVERY == 0) || k == n - 1) {
+        if (k % CHECK_EVERY == 0 || k == n) {
             double e = err_angle(coning_truth(c, t), dq_of(q));
             lsq_add(&l, t, e);
             r.err = e;
@@ -349,9 +349,9 @@ static void run_constant(long n, double *err_given, double *err_exact_math, doub
     dq q0f = dq_of(dq_to_f(q0));
     dq qe = dq_of(vsr_att_get(&s));
     /* truth for the inputs as given: the float rate held for n float dt */
-    /* n samples, the first starting the clock: n - 1 intervals */
-    dq tg = dq_mul(dq_normalize(q0f), dq_exp(dv_scale(dv_of(wf), (double)(n - 1) * (double)dtf)));
-    dq tm = dq_mul(q0, dq_exp(dv_scale(w, (double)(n - 1) * 0.001)));
+    /* n samples, each over its dt */
+    dq tg = dq_mul(dq_normalize(q0f), dq_exp(dv_scale(dv_of(wf), (double)n * (double)dtf)));
+    dq tm = dq_mul(q0, dq_exp(dv_scale(w, (double)n * 0.001)));
     *err_given = err_angle(tg, qe);
     *err_exact_math = err_angle(tm, qe);
 }

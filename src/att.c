@@ -14,6 +14,9 @@ enum { INPUT_NONE, INPUT_DTHETA, INPUT_RATE };
 /* Neighbouring spacings further apart than this ratio drop the cubic's far node. */
 #define RECON_RATIO 8.0f
 
+/* Spacings h1/h2 close enough for the polynomial and coning weights. */
+static inline bool ratio_ok(float ratio) { return ratio >= 1.0f / RECON_RATIO && ratio <= RECON_RATIO; }
+
 static inline vsr_vec3 v3(float x, float y, float z) { return vsr_vec3_make(x, y, z); }
 static inline vsr_vec3 vmad(vsr_vec3 a, vsr_vec3 b, float k)   /* a + k b */
 { return v3(a.x + k * b.x, a.y + k * b.y, a.z + k * b.z); }
@@ -101,9 +104,9 @@ static void commit_split(vsr_att *s, vsr_quat e, vsr_vec3 e_lo)
 static void expm1_split(vsr_vec3 phi, vsr_vec3 phi_lo, vsr_quat *e, vsr_vec3 *e_lo)
 {
     float n2 = vsr_vec3_dot(phi, phi);
-    if (!(n2 < 0.09f)) {
+    if (!(n2 < 0.09f)) {                           /* steps this large do not repeat by the million */
         *e = vsr_rotvec_expm1_large(phi);
-        *e_lo = vsr_vec3_scale(phi_lo, 0.5f);   /* f within 0.4 % of 1/2 here; lo is ~1e-8 relative */
+        *e_lo = v3(0.0f, 0.0f, 0.0f);
         return;
     }
     float t = n2 * (-1.0f / 48.0f + n2 * (1.0f / 3840.0f));
@@ -136,6 +139,7 @@ static void coning3_weights(float h1, float h2, float h3, float k[3])
     if (!(h1 > 0.0f && h2 > 0.0f && h3 > 0.0f)) return;
     float hb = (h1 + h2 + h3) * (1.0f / 3.0f);
     float u1 = h1 / hb, u2 = h2 / hb, u3 = h3 / hb;
+    if (!(ratio_ok(u1) && ratio_ok(u2) && ratio_ok(u3))) return;   /* no meaningful coning weights */
     /* Axial coning product of a_i x a_j, orders W^3 (A0) and W^5 (A1), and the
      * exact correction (b0, b1), in units of the mean duration. */
     float a0[3] = { 0.5f * u1 * u2 * (u1 + u2), 0.5f * u1 * u3 * (u1 + 2.0f * u2 + u3), 0.5f * u2 * u3 * (u2 + u3) };
@@ -188,7 +192,7 @@ static vsr_quat rk4_increment(vsr_vec3 w0, vsr_vec3 wm, vsr_vec3 w1)
  * w(0) T = 3 d1 - d2, w(T/2) T = d1 + d2, w(T) T = 3 d2 - d1. */
 static vsr_quat rk4_two(vsr_vec3 d1, vsr_vec3 d2, float h1, float h2)
 {
-    if (!(h1 > 0.0f && h2 > 0.0f))
+    if (!(h1 > 0.0f && h2 > 0.0f && ratio_ok(h1 / h2)))
         return rk4_increment(vsr_vec3_sub(vsr_vec3_scale(d1, 3.0f), d2), vsr_vec3_add(d1, d2),
                              vsr_vec3_sub(vsr_vec3_scale(d2, 3.0f), d1));
     /* means r1 = d1/h1, r2 = d2/h2; w = a + b t, b = 2 (r2 - r1)/T, a = r1 - b h1/2 */
@@ -238,7 +242,7 @@ static void feed(vsr_att *s, vsr_vec3 d, vsr_vec3 lo, float dur)
     case VSR_ATT_CONING2:
         if (s->n_dth == 0) { hold(s, d, lo, dur); break; }
         s->n_dth = 0;
-        if (!(precise && s->dth_dur[0] > 0.0f)) {          /* the hot path: no division, no trig */
+        if (!(precise && ratio_ok(s->dth_dur[0] / dur))) {  /* the hot path: no division, no trig */
             commit(s, vsr_rotvec_expm1(coning2(s->dth[0], d, 2.0f / 3.0f)));
             break;
         }
@@ -311,7 +315,6 @@ static void push_rate(vsr_att *s, vsr_vec3 w, float dt)
     if (s->n_rate < 4u) s->n_rate++;
 }
 
-static inline bool ratio_ok(float ratio) { return ratio >= 1.0f / RECON_RATIO && ratio <= RECON_RATIO; }
 
 /* Mean rate over [t_b, t_c] (length h) of the polynomial through the rate
  * samples b, c and, when given, a (p h before b) and d (r h after c): the
@@ -345,11 +348,24 @@ static inline vsr_vec3 times_split(vsr_vec3 mean, float h, vsr_vec3 *lo)
     return hi;
 }
 
+/* The increment mean h of an interval, or own h if that exceeds
+ * VSR_ATT_MAX_STEP: own is the rate of the sample closing the interval,
+ * whose |own| h was checked on arrival. Only rates that jump by orders of
+ * magnitude between samples get there; it keeps every increment bounded. */
+static vsr_vec3 increment(vsr_vec3 mean, vsr_vec3 own, float h, vsr_vec3 *lo)
+{
+    vsr_vec3 d = times_split(mean, h, lo);
+    if (vsr_vec3_dot(d, d) <= MAX_STEP2) return d;
+    return times_split(own, h, lo);
+}
+
 /* Mean rate over the newest interval [t[k-1], t[k]] from what is known now
- * (quadratic through three samples; trapezoid with two). */
+ * (quadratic through three samples; trapezoid with two; the sample itself
+ * for the first interval). */
 static vsr_vec3 newest_mean(const vsr_att *s)
 {
     const vsr_vec3 *w = s->w_hist;
+    if (s->n_rate == 1u) return w[3];
     if (s->n_rate >= 3u) {
         float p = s->dt_hist[1] / s->dt_hist[2];
         if (ratio_ok(p)) return interval_mean(&w[1], w[2], w[3], NULL, p, 1.0f);
@@ -373,18 +389,55 @@ static vsr_vec3 cubic_final_mean(const vsr_att *s)
     return interval_mean(a, w[1], w[2], d, a ? p : 1.0f, d ? r : 1.0f);
 }
 
+/* The first interval, [t0, t1] before the first sample, which has no sample
+ * at its start: the polynomial through the first samples extrapolated back.
+ * n_rate == 2 (provisional): the line through samples 1, 2; n_rate == 3
+ * (final): the quadratic through 1, 2, 3, uniform h/12 (23 w1 - 16 w2 + 5 w3).
+ * Constant w1 next to a gap. */
+static vsr_vec3 first_mean(const vsr_att *s)
+{
+    const vsr_vec3 *w = s->w_hist + (s->n_rate == 2u ? 1 : 0);     /* w[1], w[2], w[3]: samples 1, 2, 3 */
+    const float *dt = s->dt_hist + (s->n_rate == 2u ? 1 : 0);      /* dt[0] = t1 - t0, dt[1], dt[2] */
+    float p = dt[0] / dt[1];
+    if (!ratio_ok(p)) return w[1];
+    vsr_vec3 d1 = vsr_vec3_sub(w[2], w[1]);
+    vsr_vec3 m = vmad(w[1], d1, -0.5f * p);
+    if (s->n_rate == 2u) return m;
+    float r = dt[2] / dt[1];
+    if (!ratio_ok(r)) return m;
+    vsr_vec3 d2 = vsr_vec3_scale(vsr_vec3_sub(vsr_vec3_scale(vsr_vec3_sub(w[3], w[2]), 1.0f / r), d1), 1.0f / (1.0f + r));
+    return vmad(m, d2, p * (p * (1.0f / 3.0f) + 0.5f));
+}
+
 /* Composition of two rotation vectors to second order, a then b:
  * a + b + ½ a x b (the rest is bounded and never accumulated). */
 static inline vsr_vec3 compose2(vsr_vec3 a, vsr_vec3 b)
 { return vmad(vsr_vec3_add(a, b), vsr_vec3_cross(a, b), 0.5f); }
 
-/* Leaving rate input: make the provisional newest interval final. */
+/* RECON_CUBIC: the increments not final yet, in time order (0, 1 or 2). */
+static int rate_pending(const vsr_att *s, vsr_vec3 d[2], vsr_vec3 lo[2], float dur[2])
+{
+    const vsr_vec3 *w = s->w_hist;
+    if (s->n_rate == 0u) return 0;
+    if (s->n_rate == 1u) { d[0] = times_split(w[3], s->dt_hist[2], &lo[0]); dur[0] = s->dt_hist[2]; return 1; }
+    if (s->n_rate == 2u) {
+        d[0] = increment(first_mean(s), w[2], s->dt_hist[1], &lo[0]); dur[0] = s->dt_hist[1];
+        d[1] = increment(interval_mean(NULL, w[2], w[3], NULL, 1.0f, 1.0f), w[3], s->dt_hist[2], &lo[1]);
+        dur[1] = s->dt_hist[2];
+        return 2;
+    }
+    d[0] = increment(newest_mean(s), w[3], s->dt_hist[2], &lo[0]); dur[0] = s->dt_hist[2];
+    return 1;
+}
+
+/* Leaving rate input: make the provisional intervals final. */
 static void end_rate_input(vsr_att *s)
 {
-    if (s->recon == VSR_ATT_RECON_CUBIC && s->n_rate >= 2u &&
-        s->method != VSR_ATT_EULER && s->method != VSR_ATT_RK4) {
-        vsr_vec3 lo, d = times_split(newest_mean(s), s->dt_hist[2], &lo);
-        feed(s, d, lo, s->dt_hist[2]);
+    if (s->recon == VSR_ATT_RECON_CUBIC && s->method != VSR_ATT_EULER && s->method != VSR_ATT_RK4) {
+        vsr_vec3 d[2], lo[2];
+        float dur[2];
+        int n = rate_pending(s, d, lo, dur);
+        for (int i = 0; i < n; i++) feed(s, d[i], lo[i], dur[i]);
     }
     s->n_rate = 0;
 }
@@ -428,13 +481,12 @@ void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt)
 
 void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
 {
-    float n2 = vsr_vec3_dot(omega_b, omega_b);
-    if (!(dt > 0.0f && dt <= FLT_MAX) || !(n2 * dt * dt <= MAX_STEP2)) { s->rejected++; return; }
+    vsr_vec3 own = vsr_vec3_scale(omega_b, dt);   /* |omega| dt without under/overflow of |omega|^2 */
+    if (!(dt > 0.0f && dt <= FLT_MAX) || !(vsr_vec3_dot(own, own) <= MAX_STEP2)) { s->rejected++; return; }
     s->input = INPUT_RATE;
     s->accepted++;
-    vsr_vec3 w_prev = s->w_hist[3], lo;
+    vsr_vec3 w_prev = s->n_rate ? s->w_hist[3] : omega_b, lo;   /* constant before the first sample */
     push_rate(s, omega_b, dt);
-    if (s->n_rate == 1u) return;                 /* the first sample starts the clock */
     switch (s->method) {
     case VSR_ATT_EULER: {
         vsr_vec3 d = times_split(omega_b, dt, &lo);
@@ -445,8 +497,10 @@ void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
         /* One step per sample, the rate linear between the two samples. An
          * open two-sample interval (mixed input) is closed first. */
         if (s->n_dth) { commit(s, vsr_rotvec_expm1(s->dth[0])); s->n_dth = 0; }
+        vsr_vec3 prev = vsr_vec3_scale(w_prev, dt);
+        if (!(vsr_vec3_dot(prev, prev) <= MAX_STEP2)) w_prev = omega_b;
         commit(s, rk4_increment(vsr_vec3_scale(w_prev, dt),
-                                vsr_vec3_scale(vsr_vec3_add(w_prev, omega_b), 0.5f * dt),
+                                vsr_vec3_add(vsr_vec3_scale(w_prev, 0.5f * dt), vsr_vec3_scale(omega_b, 0.5f * dt)),
                                 vsr_vec3_scale(omega_b, dt)));
         s->pend = 0;
         return;
@@ -454,16 +508,25 @@ void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
         break;
     }
     if (s->recon == VSR_ATT_RECON_TRAPEZOID) {
-        vsr_vec3 d = times_split(interval_mean(NULL, w_prev, omega_b, NULL, 1.0f, 1.0f), dt, &lo);
+        vsr_vec3 d = increment(interval_mean(NULL, w_prev, omega_b, NULL, 1.0f, 1.0f), omega_b, dt, &lo);
         feed(s, d, lo, dt);
         return;
     }
+    if (s->n_rate == 3u) {             /* the first interval, now final */
+        vsr_vec3 d = increment(first_mean(s), s->w_hist[1], s->dt_hist[0], &lo);
+        feed(s, d, lo, s->dt_hist[0]);
+    }
     if (s->n_rate >= 3u) {
-        vsr_vec3 d = times_split(cubic_final_mean(s), s->dt_hist[1], &lo);
+        vsr_vec3 d = increment(cubic_final_mean(s), s->w_hist[2], s->dt_hist[1], &lo);
         feed(s, d, lo, s->dt_hist[1]);
     }
-    /* Provisional newest interval: propagated by vsr_att_get, never committed. */
-    s->phi_pend = compose2(open_phi(s), vsr_vec3_scale(newest_mean(s), dt));
+    /* Provisional intervals: propagated by vsr_att_get, never committed. */
+    vsr_vec3 pd[2], plo[2];
+    float pdur[2];
+    int np = rate_pending(s, pd, plo, pdur);
+    vsr_vec3 phi = open_phi(s);
+    for (int i = 0; i < np; i++) phi = compose2(phi, pd[i]);
+    s->phi_pend = phi;
     s->pend = 1;
 }
 

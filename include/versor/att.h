@@ -65,8 +65,8 @@ typedef struct {
     uint8_t  method, recon, n_dth, pend, q0_ok, input;
 } vsr_att;
 
-/* Start from q0 = q_nb at the start of the first delta-angle sample, or at
- * the time of the first rate sample. q0 is normalised; a zero or non-finite
+/* Start from q0 = q_nb at the start of the first sample's interval. q0 is
+ * normalised; a zero or non-finite
  * q0 gives the identity (then vsr_att_q0_valid returns false). An unknown
  * method behaves as EXACT. Rate reconstruction: VSR_ATT_RECON_CUBIC. */
 void vsr_att_init(vsr_att *s, vsr_quat q0, vsr_att_method method);
@@ -92,8 +92,10 @@ void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt);
 
 /* One rate sample omega_b (rad/s, body) measured at t[k], dt = t[k] - t[k-1]
  * (s) the time since the previous sample. The first rate sample after init
- * (or after delta-angle samples) starts the clock: q0 is the attitude at its
- * time and its dt is only checked. Any positive dt works (jitter, bridged
+ * (or after delta-angle samples) integrates over its dt back to the attitude
+ * given at init: with RECON_CUBIC on the line through the first two samples
+ * (final after the second; the first sample held until then), otherwise
+ * with its rate held constant. Any positive dt works (jitter, bridged
  * gaps; a spacing ratio beyond 8 between neighbours drops the cubic to lower
  * order there). EULER: q += ½ q⊗ω[k] dt. RK4: one step per sample, rate
  * linear between ω[k-1] and ω[k]. EXACT, CONING2/3: increments reconstructed

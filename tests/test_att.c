@@ -1,0 +1,539 @@
+/* Strapdown attitude integration (src/att.c): every method against the
+ * analytic classical-coning truth of CONING.md (short runs of 1e5 samples,
+ * bounds scaled from the 1000 s targets of bench/accuracy.c), constant rate,
+ * jitter, the rate reconstructions and their latency, the methods' orders,
+ * the exp(phi) - 1 helper, mid-interval vsr_att_get, input checks, init, and
+ * vsr_quat_deriv against finite differences. Portable: runs on the host and
+ * on the Cortex-M4F; the truth is generated in double with phase recurrences
+ * so that soft double stays cheap there. */
+#include "vt.h"
+#include "ref.h"
+
+#define PI_D 3.14159265358979323846
+
+static rq rq_make(double w, double x, double y, double z) { rq q = { w, x, y, z }; return q; }
+static double err_of(rq truth, vsr_quat est) { return rq_angle_between(truth, rq_of(est)); }
+static double norm_dev(vsr_quat q) { return fabs(rq_norm(rq_of(q)) - 1.0); }
+
+/* ---- classical coning, generated step by step ---------------------------- */
+typedef struct {
+    double alpha, Om, t;
+    double c, s;           /* cos, sin of the phase Om t + phi0 */
+    rq q0;                 /* constant offset: 130 deg about (1, 2, 3) */
+} cone;
+
+static const double PHI0 = 0.3;
+
+static void rot_phase(double *c, double *s, double d)   /* (c, s) advanced by angle d, |d| < 0.1 */
+{
+    double d2 = d * d;
+    double cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+    double c2 = *c * cd - *s * sd, s2 = *s * cd + *c * sd;
+    *c = c2; *s = s2;
+}
+
+static cone cone_make(double alpha_deg, double f_hz)
+{
+    cone k;
+    k.alpha = alpha_deg * PI_D / 180.0; k.Om = 2.0 * PI_D * f_hz; k.t = 0.0;
+    k.c = cos(PHI0); k.s = sin(PHI0);
+    double a = 130.0 * PI_D / 180.0, n = sqrt(14.0);
+    k.q0 = rq_make(cos(a / 2), sin(a / 2) / n, 2 * sin(a / 2) / n, 3 * sin(a / 2) / n);
+    return k;
+}
+
+static rq cone_truth(const cone *k)
+{
+    double s = sin(k->alpha / 2), c = cos(k->alpha / 2);
+    return rq_mul(k->q0, rq_make(c, 0.0, s * k->c, s * k->s));
+}
+
+static vsr_vec3 cone_rate(const cone *k)
+{
+    double s = sin(k->alpha / 2);
+    return vsr_vec3_make((float)(-2.0 * k->Om * s * s), (float)(-k->Om * sin(k->alpha) * k->s),
+                         (float)(k->Om * sin(k->alpha) * k->c));
+}
+
+/* Advance by h and return the exact increment over the step. Re-synchronised
+ * with sin/cos every 1000 steps against recurrence drift. */
+static vsr_vec3 cone_step(cone *k, double h, long step)
+{
+    double s = sin(k->alpha / 2);
+    double mc = k->c, ms = k->s;
+    rot_phase(&mc, &ms, 0.5 * k->Om * h);
+    double amp = 2.0 * sin(k->alpha) * sin(0.5 * k->Om * h);
+    vsr_vec3 d = vsr_vec3_make((float)(-2.0 * k->Om * s * s * h), (float)(-amp * ms), (float)(amp * mc));
+    k->c = mc; k->s = ms;
+    rot_phase(&k->c, &k->s, 0.5 * k->Om * h);
+    k->t += h;
+    if (step % 1000 == 999) { k->c = cos(k->Om * k->t + PHI0); k->s = sin(k->Om * k->t + PHI0); }
+    return d;
+}
+
+static double eps_n(const cone *k, double h, int n)   /* CONING.md eps_N */
+{
+    double a2W = k->alpha * k->alpha * k->Om, x = k->Om * h;
+    if (n == 1) return a2W * x * x / 12.0;
+    if (n == 2) return a2W * x * x * x * x / 60.0;
+    return a2W * x * x * x * x * x * x / 280.0;
+}
+
+typedef struct { double n, st, se, stt, ste; } lsq;
+static void lsq_add(lsq *l, double t, double e) { l->n++; l->st += t; l->se += e; l->stt += t * t; l->ste += t * e; }
+static double lsq_slope(const lsq *l) { return (l->n * l->ste - l->st * l->se) / (l->n * l->stt - l->st * l->st); }
+
+#define N_CONE 100002L      /* ~100 s at 1 kHz, a multiple of 2 and 3 */
+#define CHECK 600L
+
+/* Delta-angle input, every method in one pass: EXACT's drift proves it is
+ * the one-sample algorithm; CONING2/3 stay within the scaled targets; every
+ * attitude stays unit; mid-interval gets of CONING3 stay on the truth. */
+static void test_coning_dtheta(void)
+{
+    cone k = cone_make(1.0, 10.0123);
+    const double h = 1e-3;
+    vsr_att s[5];
+    for (int m = 0; m < 5; m++) vsr_att_init(&s[m], rq_to_f(cone_truth(&k)), (vsr_att_method)m);
+    lsq l[5];
+    double maxdev = 0, mid_worst = 0;
+    for (int m = 0; m < 5; m++) { lsq z = { 0, 0, 0, 0, 0 }; l[m] = z; }
+    for (long n = 0; n < N_CONE; n++) {
+        vsr_vec3 d = cone_step(&k, h, n);
+        for (int m = 0; m < 5; m++) {
+            vsr_att_add_dtheta(&s[m], d);
+            double dev = norm_dev(vsr_att_get(&s[m]));
+            if (dev > maxdev) maxdev = dev;
+        }
+        if ((n + 1) % CHECK == 0 || n + 1 == N_CONE) {
+            rq tr = cone_truth(&k);
+            for (int m = 0; m < 5; m++) lsq_add(&l[m], k.t, err_of(tr, vsr_att_get(&s[m])));
+        }
+        if (n + 1 > N_CONE - 12) {            /* the last few samples: CONING3 mid-interval too */
+            double e = err_of(cone_truth(&k), vsr_att_get(&s[VSR_ATT_CONING3]));
+            if (e > mid_worst) mid_worst = e;
+        }
+    }
+    rq tr = cone_truth(&k);
+    double T = k.t;
+    double e1 = eps_n(&k, h, 1), e2 = eps_n(&k, h, 2);
+    double slope_exact = lsq_slope(&l[VSR_ATT_EXACT]), slope_euler = lsq_slope(&l[VSR_ATT_EULER]);
+    double err2 = err_of(tr, vsr_att_get(&s[VSR_ATT_CONING2]));
+    double err3 = err_of(tr, vsr_att_get(&s[VSR_ATT_CONING3]));
+    double errrk = err_of(tr, vsr_att_get(&s[VSR_ATT_RK4]));
+    vt_measure("exact_drift_over_eps1", slope_exact / e1, "");
+    vt_measure("euler_drift_over_eps1", slope_euler / e1, "");
+    vt_measure("coning2_err_100s", err2, "rad");
+    vt_measure("coning3_err_100s", err3, "rad");
+    vt_measure("rk4_err_100s", errrk, "rad");
+    vt_measure("coning_max_norm_dev", maxdev, "");
+    VT_CHECK(slope_exact > 0.7 * e1 && slope_exact < 1.3 * e1);
+    VT_CHECK(slope_euler > 0.7 * e1 && slope_euler < 1.3 * e1);   /* renormalised Euler is one-sample too */
+    /* The 1000 s targets scaled to 100 s: algorithm 2 eps_2 T, float allowance 5e-7. */
+    VT_LE(err2, 2.0 * e2 * T + 5e-7);
+    VT_LE(errrk, 2.0 * e2 * T + 5e-7);      /* two-sample RK4 carries the two-sample coning term */
+    VT_LE(err3, 2e-6);
+    VT_LE(mid_worst, 2e-6);
+    VT_LE(maxdev, 1e-6);
+}
+
+/* Rate input (MEMS): the cubic reconstruction reaches the coning-corrected
+ * accuracy, the trapezoid is limited to about eps_1 whatever follows, and
+ * vsr_att_get at every sample has no latency (the provisional interval). */
+static void test_coning_rate(void)
+{
+    cone k = cone_make(1.0, 10.0123);
+    const double h = 1e-3;
+    const float dt = (float)h;
+    vsr_att c2, c3, tr2;
+    vsr_quat q0 = rq_to_f(cone_truth(&k));
+    vsr_att_init(&c2, q0, VSR_ATT_CONING2);
+    vsr_att_init(&c3, q0, VSR_ATT_CONING3);
+    vsr_att_init_recon(&tr2, q0, VSR_ATT_CONING2, VSR_ATT_RECON_TRAPEZOID);
+    lsq lt = { 0, 0, 0, 0, 0 };
+    double worst_each = 0, worst_start = 0, maxdev = 0;
+    for (long n = 0; n < N_CONE; n++) {
+        (void)cone_step(&k, h, n);              /* sample n + 1 at t = (n + 1) h, over the h before it */
+        vsr_vec3 w = cone_rate(&k);
+        vsr_att_add_rate(&c2, w, dt);
+        vsr_att_add_rate(&c3, w, dt);
+        vsr_att_add_rate(&tr2, w, dt);
+        double dev = norm_dev(vsr_att_get(&c2));
+        if (dev > maxdev) maxdev = dev;
+        if (n < 5000) {                          /* every sample early on: start-up, latency */
+            double e = err_of(cone_truth(&k), vsr_att_get(&c2));
+            if (n < 2 && e > worst_start) worst_start = e;   /* first interval still extrapolated */
+            if (n >= 2 && e > worst_each) worst_each = e;
+        }
+        if ((n + 1) % CHECK == 0) lsq_add(&lt, k.t, err_of(cone_truth(&k), vsr_att_get(&tr2)));
+    }
+    rq tr = cone_truth(&k);
+    double e1 = eps_n(&k, h, 1);
+    double ec2 = err_of(tr, vsr_att_get(&c2)), ec3 = err_of(tr, vsr_att_get(&c3));
+    double st = lsq_slope(&lt);
+    vt_measure("rate_cubic_coning2_err_100s", ec2, "rad");
+    vt_measure("rate_cubic_coning3_err_100s", ec3, "rad");
+    vt_measure("rate_trapezoid_drift_over_eps1", st / e1, "");
+    vt_measure("rate_cubic_worst_samples_1_2", worst_start, "rad");
+    vt_measure("rate_cubic_worst_samples_3_5000", worst_each, "rad");
+    /* bench: 9.6e-9 rad/s for the cubic + CONING2 (CONING.md: ~1e-8) */
+    VT_LE(ec2, 2e-8 * k.t + 5e-7);
+    VT_LE(ec3, 2e-8 * k.t + 5e-7);
+    VT_CHECK(st > 0.7 * e1 && st < 1.3 * e1);   /* the trapezoid's limit, CONING2 after it */
+    VT_LE(worst_start, 5e-5);                    /* ~ dw/dt h^2 / 2 at 69 rad/s^2 */
+    VT_LE(worst_each, 5e-7);
+    VT_LE(maxdev, 1e-6);
+}
+
+/* Jitter: dt uniform in 1 ms +- 20 %. Rate input and delta-angles with their
+ * durations use the jitter-aware coning weights; plain add_dtheta (equal
+ * durations assumed) drifts 30x more, which shows that the weights matter. */
+static void test_jitter(void)
+{
+    cone k = cone_make(1.0, 10.0123);
+    vt_rng r = vt_rng_make(42);
+    vsr_quat q0 = rq_to_f(cone_truth(&k));
+    vsr_att d2, d3, plain2, r2, r3;
+    vsr_att_init(&d2, q0, VSR_ATT_CONING2);
+    vsr_att_init(&d3, q0, VSR_ATT_CONING3);
+    vsr_att_init(&plain2, q0, VSR_ATT_CONING2);
+    vsr_att_init(&r2, q0, VSR_ATT_CONING2);
+    vsr_att_init(&r3, q0, VSR_ATT_CONING3);
+    for (long n = 0; n < N_CONE; n++) {
+        float dt = (float)(1e-3 * (1.0 + 0.2 * vt_rng_uniform(&r, -1.0, 1.0)));
+        vsr_vec3 d = cone_step(&k, (double)dt, n);
+        vsr_att_add_dtheta_dt(&d2, d, dt);
+        vsr_att_add_dtheta_dt(&d3, d, dt);
+        vsr_att_add_dtheta(&plain2, d);
+        vsr_vec3 w = cone_rate(&k);
+        vsr_att_add_rate(&r2, w, dt);
+        vsr_att_add_rate(&r3, w, dt);
+    }
+    rq tr = cone_truth(&k);
+    double ed2 = err_of(tr, vsr_att_get(&d2)), ed3 = err_of(tr, vsr_att_get(&d3));
+    double ep = err_of(tr, vsr_att_get(&plain2));
+    double er2 = err_of(tr, vsr_att_get(&r2)), er3 = err_of(tr, vsr_att_get(&r3));
+    vt_measure("jitter_dtheta_dt_coning2_err", ed2, "rad");
+    vt_measure("jitter_dtheta_dt_coning3_err", ed3, "rad");
+    vt_measure("jitter_dtheta_equal_assumed_coning2_err", ep, "rad");
+    vt_measure("jitter_rate_coning2_err", er2, "rad");
+    vt_measure("jitter_rate_coning3_err", er3, "rad");
+    VT_LE(ed2, 1.5e-6);
+    VT_LE(ed3, 1e-6);
+    VT_CHECK(ep > 10.0 * ed2);
+    VT_LE(er2, 3e-6);
+    VT_LE(er3, 3e-6);
+}
+
+/* Constant 100 deg/s about a generic axis, 1e5 samples: rate input (EXACT,
+ * cubic; compensated path) and delta-angles (lean path). Truth: the float
+ * inputs as given, held constant. Targets scaled from 1e-4 at 1e6 samples. */
+static void test_constant_rate(void)
+{
+    const long n = 100000;
+    rv axis = { 0.36, -0.80, 0.48 };
+    double an = rv_norm(axis), wr = 100.0 * PI_D / 180.0;
+    vsr_vec3 w_b = vsr_vec3_make((float)(axis.x * wr / an), (float)(axis.y * wr / an), (float)(axis.z * wr / an));
+    const float dt = 1e-3f;
+    vsr_vec3 d_b = vsr_vec3_make(w_b.x * dt, w_b.y * dt, w_b.z * dt);
+    rq q0 = rq_normalize(rq_make(0.3, -0.5, 0.7, 0.2));
+    vsr_att sr, sd;
+    vsr_att_init(&sr, rq_to_f(q0), VSR_ATT_EXACT);
+    vsr_att_init(&sd, rq_to_f(q0), VSR_ATT_EXACT);
+    double maxdev = 0;
+    for (long i = 0; i < n; i++) {
+        vsr_att_add_rate(&sr, w_b, dt);
+        vsr_att_add_dtheta(&sd, d_b);
+        if (i % 100 == 0) { double dv = norm_dev(vsr_att_get(&sr)); if (dv > maxdev) maxdev = dv; }
+    }
+    rq q0f = rq_normalize(rq_of(rq_to_f(q0)));
+    rv wd = rv_of(w_b), dd = rv_of(d_b);
+    double tr = (double)n * (double)dt;            /* every sample over its dt */
+    rv phr = { wd.x * tr, wd.y * tr, wd.z * tr }, phd = { dd.x * n, dd.y * n, dd.z * n };
+    double er = err_of(rq_mul(q0f, rv_to_quat(phr)), vsr_att_get(&sr));
+    double ed = err_of(rq_mul(q0f, rv_to_quat(phd)), vsr_att_get(&sd));
+    vt_measure("constant_rate_rate_input_err_1e5", er, "rad");
+    vt_measure("constant_rate_dtheta_input_err_1e5", ed, "rad");
+    VT_LE(er, 1e-5);
+    VT_LE(ed, 1e-5);
+    VT_LE(maxdev, 1e-6);
+}
+
+#define PRE_ROLL 1e-6
+
+/* Orders: rate linear in time (non-commuting), error at T = 2 s against a
+ * fine double RK4, step halved. EULER (rectangle) is first order; RK4 on the
+ * linear interpolation is exact for the rate, so its error falls as h^4. */
+static rq ref_linear(rq q, rv a, rv b, double T)
+{
+    const int steps = 4000;
+    double h = (T + PRE_ROLL) / steps;
+    for (int i = 0; i < steps; i++) {
+        double t = i * h - PRE_ROLL;
+        rq k[4];
+        double ts[4] = { t, t + h / 2, t + h / 2, t + h }, cs[4] = { 0, 0.5, 0.5, 1 };
+        for (int j = 0; j < 4; j++) {
+            rq qj = q;
+            if (j) { qj.w += cs[j] * h * k[j - 1].w; qj.x += cs[j] * h * k[j - 1].x; qj.y += cs[j] * h * k[j - 1].y; qj.z += cs[j] * h * k[j - 1].z; }
+            rq w = { 0, a.x + b.x * ts[j], a.y + b.y * ts[j], a.z + b.z * ts[j] };
+            k[j] = rq_scale(rq_mul(qj, w), 0.5);
+        }
+        q.w += h / 6 * (k[0].w + 2 * k[1].w + 2 * k[2].w + k[3].w);
+        q.x += h / 6 * (k[0].x + 2 * k[1].x + 2 * k[2].x + k[3].x);
+        q.y += h / 6 * (k[0].y + 2 * k[1].y + 2 * k[2].y + k[3].y);
+        q.z += h / 6 * (k[0].z + 2 * k[1].z + 2 * k[2].z + k[3].z);
+    }
+    return rq_normalize(q);
+}
+
+/* The library is started 1 us before t = 0 with the sample at t = 0 (its
+ * rate is held over that microsecond, as before any first sample), so that
+ * the rate is known at the start of the first step; the reference starts
+ * there too. */
+static double run_linear(vsr_att_method m, rq q0, rv a, rv b, double T, int steps)
+{
+    vsr_att s;
+    vsr_att_init(&s, rq_to_f(q0), m);
+    vsr_att_add_rate(&s, vsr_vec3_make((float)a.x, (float)a.y, (float)a.z), (float)PRE_ROLL);
+    double h = T / steps;
+    for (int i = 1; i <= steps; i++) {
+        double t = i * h;
+        vsr_vec3 w = vsr_vec3_make((float)(a.x + b.x * t), (float)(a.y + b.y * t), (float)(a.z + b.z * t));
+        vsr_att_add_rate(&s, w, (float)h);
+    }
+    return err_of(ref_linear(q0, a, b, T), vsr_att_get(&s));   /* PRE_ROLL's effect: ~|b| 1e-12 */
+}
+
+static void test_orders(void)
+{
+    rq q0 = rq_normalize(rq_make(0.9, 0.1, -0.3, 0.3));
+    rv a = { 1.5, -1.0, 0.6 }, b = { -1.2, 1.6, 1.2 };
+    const double T = 2.0;
+    double eu1 = run_linear(VSR_ATT_EULER, q0, a, b, T, 100), eu2 = run_linear(VSR_ATT_EULER, q0, a, b, T, 200);
+    double rk1 = run_linear(VSR_ATT_RK4, q0, a, b, T, 10), rk2 = run_linear(VSR_ATT_RK4, q0, a, b, T, 20);
+    double ex1 = run_linear(VSR_ATT_EXACT, q0, a, b, T, 100), ex2 = run_linear(VSR_ATT_EXACT, q0, a, b, T, 200);
+    vt_measure("euler_order_ratio", eu1 / eu2, "");
+    vt_measure("rk4_order_ratio", rk1 / rk2, "");
+    vt_measure("exact_cubic_order_ratio", ex1 / ex2, "");
+    VT_CHECK(eu1 / eu2 > 1.7 && eu1 / eu2 < 2.3);        /* h^1 */
+    VT_CHECK(rk1 / rk2 > 12.0 && rk1 / rk2 < 20.0);      /* h^4 */
+    VT_CHECK(ex1 / ex2 > 3.4 && ex1 / ex2 < 4.6);        /* one-sample: h^2 (non-commutativity) */
+}
+
+/* Q(phi) - 1 against double over 1e-8 .. 3 rad: both parts to a few eps
+ * relative (the point: cos - 1 keeps its precision); 0 -> 0; non-finite -> 0. */
+static void test_expm1(void)
+{
+    vt_rng r = vt_rng_make(5);
+    double worst_w = 0, worst_v = 0;
+    for (int i = 0; i < 4000; i++) {
+        double mag = pow(10.0, vt_rng_uniform(&r, -8.0, 0.5));
+        vsr_vec3 u = draw_unit_vec3(&r);
+        vsr_vec3 phi = vsr_vec3_make((float)(u.x * mag), (float)(u.y * mag), (float)(u.z * mag));
+        rv p = rv_of(phi);
+        double n = rv_norm(p);
+        double cm1 = -2.0 * sin(n / 4) * sin(n / 4), f = sin(n / 2) / n;
+        vsr_quat e = vsr_rotvec_expm1(phi);
+        double ew = fabs((double)e.w - cm1) / fabs(cm1);
+        double ev = sqrt(pow((double)e.x - f * p.x, 2) + pow((double)e.y - f * p.y, 2) + pow((double)e.z - f * p.z, 2)) / (f * n);
+        if (ew > worst_w) worst_w = ew;
+        if (ev > worst_v) worst_v = ev;
+    }
+    vt_measure("expm1_w_rel_err", worst_w / EPS, "eps");
+    vt_measure("expm1_v_rel_err", worst_v / EPS, "eps");
+    VT_LE(worst_w / EPS, 8);
+    VT_LE(worst_v / EPS, 4);
+    vsr_quat z = vsr_rotvec_expm1(vsr_vec3_make(0, 0, 0));
+    VT_CHECK(z.w == 0.0f && z.x == 0.0f && z.y == 0.0f && z.z == 0.0f);
+    vsr_quat nn = vsr_rotvec_expm1(vsr_vec3_make(NAN, 0, 0)), ni = vsr_rotvec_expm1(vsr_vec3_make(INFINITY, 1, 0));
+    vsr_quat big = vsr_rotvec_expm1(vsr_vec3_make(1e30f, 1e30f, 0));
+    VT_CHECK(nn.w == 0.0f && nn.x == 0.0f && ni.w == 0.0f && ni.x == 0.0f && big.w == 0.0f && big.x == 0.0f);
+}
+
+/* vsr_att_get between whole intervals: CONING2 after one sample returns
+ * q0 (x) Q(d1); CONING3 after two q0 (x) Q(d1 + d2 + (2/3) d1 x d2); after a
+ * whole interval, the committed attitude; RK4 likewise. */
+static void test_mid_interval(void)
+{
+    rq q0 = rq_normalize(rq_make(0.2, 0.7, -0.4, 0.5));
+    vsr_vec3 d1 = vsr_vec3_make(0.01f, -0.02f, 0.005f), d2 = vsr_vec3_make(-0.004f, 0.015f, 0.02f);
+    rv a = rv_of(d1), b = rv_of(d2);
+    rv cr = { a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x };
+    rv two = { a.x + b.x + 2.0 / 3.0 * cr.x, a.y + b.y + 2.0 / 3.0 * cr.y, a.z + b.z + 2.0 / 3.0 * cr.z };
+    vsr_att s2, s3, rk;
+    vsr_att_init(&s2, rq_to_f(q0), VSR_ATT_CONING2);
+    vsr_att_init(&s3, rq_to_f(q0), VSR_ATT_CONING3);
+    vsr_att_init(&rk, rq_to_f(q0), VSR_ATT_RK4);
+    vsr_att_add_dtheta(&s2, d1);
+    vsr_att_add_dtheta(&s3, d1);
+    vsr_att_add_dtheta(&rk, d1);
+    VT_LE(err_of(rq_mul(q0, rv_to_quat(a)), vsr_att_get(&s2)), 3e-7);
+    VT_LE(err_of(rq_mul(q0, rv_to_quat(a)), vsr_att_get(&s3)), 3e-7);
+    VT_LE(err_of(rq_mul(q0, rv_to_quat(a)), vsr_att_get(&rk)), 3e-7);
+    vsr_att_add_dtheta(&s2, d2);
+    vsr_att_add_dtheta(&s3, d2);
+    VT_LE(err_of(rq_mul(q0, rv_to_quat(two)), vsr_att_get(&s2)), 3e-7);   /* committed */
+    VT_LE(err_of(rq_mul(q0, rv_to_quat(two)), vsr_att_get(&s3)), 3e-7);   /* provisional */
+    VT_LE(norm_dev(vsr_att_get(&s3)), 3e-7);
+    /* an untouched state returns q0 */
+    vsr_att z;
+    vsr_att_init(&z, rq_to_f(q0), VSR_ATT_CONING3);
+    VT_LE(err_of(q0, vsr_att_get(&z)), 1e-7);
+}
+
+/* Bad samples are ignored and counted; the state never becomes NaN. */
+static bool same_quat(vsr_quat a, vsr_quat b) { return a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z; }
+
+static void test_bad_inputs(void)
+{
+    for (int m = 0; m < 5; m++) {
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_make(0.5f, 0.5f, 0.5f, 0.5f), (vsr_att_method)m);
+        vsr_att_add_dtheta(&s, vsr_vec3_make(1e-3f, 2e-3f, -1e-3f));
+        vsr_quat before = vsr_att_get(&s);
+        uint32_t acc = vsr_att_accepted(&s);
+        const float bad[] = { NAN, INFINITY, -INFINITY, 1e30f };
+        uint32_t expect = 0;
+        for (int i = 0; i < 4; i++)
+            for (int c = 0; c < 3; c++) {
+                float v[3] = { 1e-3f, 1e-3f, 1e-3f };
+                v[c] = bad[i];
+                vsr_att_add_dtheta(&s, vsr_vec3_make(v[0], v[1], v[2]));
+                vsr_att_add_dtheta_dt(&s, vsr_vec3_make(v[0], v[1], v[2]), 1e-3f);
+                expect += 2;
+            }
+        vsr_att_add_dtheta(&s, vsr_vec3_make(3.2f, 0.0f, 0.0f));      /* > VSR_ATT_MAX_STEP */
+        vsr_att_add_dtheta_dt(&s, vsr_vec3_make(1e-3f, 0, 0), 0.0f);  /* dt <= 0 */
+        vsr_att_add_dtheta_dt(&s, vsr_vec3_make(1e-3f, 0, 0), NAN);
+        expect += 3;
+        VT_CHECK(vsr_att_rejected(&s) == expect);
+        VT_CHECK(vsr_att_accepted(&s) == acc);
+        VT_CHECK(same_quat(vsr_att_get(&s), before));
+        /* rate input: bad rates and bad dt */
+        vsr_att r;
+        vsr_att_init(&r, vsr_quat_identity(), (vsr_att_method)m);
+        vsr_att_add_rate(&r, vsr_vec3_make(0.1f, 0.2f, 0.3f), 1e-3f);
+        vsr_att_add_rate(&r, vsr_vec3_make(0.1f, 0.2f, 0.3f), 1e-3f);
+        before = vsr_att_get(&r);
+        vsr_att_add_rate(&r, vsr_vec3_make(NAN, 0, 0), 1e-3f);
+        vsr_att_add_rate(&r, vsr_vec3_make(0, INFINITY, 0), 1e-3f);
+        vsr_att_add_rate(&r, vsr_vec3_make(0, 0, 1e30f), 1e-3f);
+        vsr_att_add_rate(&r, vsr_vec3_make(0.1f, 0, 0), 0.0f);
+        vsr_att_add_rate(&r, vsr_vec3_make(0.1f, 0, 0), -1e-3f);
+        vsr_att_add_rate(&r, vsr_vec3_make(0.1f, 0, 0), NAN);
+        vsr_att_add_rate(&r, vsr_vec3_make(0.1f, 0, 0), INFINITY);
+        vsr_att_add_rate(&r, vsr_vec3_make(4000.0f, 0, 0), 1e-3f);    /* 4 rad in one sample */
+        VT_CHECK(vsr_att_rejected(&r) == 8);
+        VT_CHECK(same_quat(vsr_att_get(&r), before));
+        /* a random stream: garbage mixed with good samples, never NaN, always unit */
+        vt_rng g = vt_rng_make(99 + (unsigned long long)m);
+        bool ok = true;
+        for (int i = 0; i < 3000; i++) {
+            union { uint32_t u; float f; } x, y, z, t;
+            x.u = (uint32_t)vt_rng_u64(&g); y.u = (uint32_t)vt_rng_u64(&g); z.u = (uint32_t)vt_rng_u64(&g); t.u = (uint32_t)vt_rng_u64(&g);
+            int kind = (int)(vt_rng_u64(&g) % 7u);
+            if (kind == 0) vsr_att_add_dtheta(&r, vsr_vec3_make(x.f, y.f, z.f));
+            else if (kind == 1) vsr_att_add_rate(&r, vsr_vec3_make(x.f, y.f, z.f), t.f);
+            else if (kind == 2) vsr_att_add_rate(&r, draw_vec3(&g, 3.0), (float)vt_rng_uniform(&g, 1e-4, 2e-2));
+            else if (kind == 3) vsr_att_add_dtheta(&r, draw_vec3(&g, 0.5));
+            else if (kind == 4) vsr_att_add_dtheta_dt(&r, vsr_vec3_make(x.f, y.f, z.f), t.f);
+            else if (kind == 5)   /* extreme rates over subnormal dt: valid increments, wild neighbours */
+                vsr_att_add_rate(&r, vsr_vec3_make((float)vt_rng_uniform(&g, -3e38, 3e38), (float)vt_rng_uniform(&g, -3e38, 3e38), x.f),
+                                 (float)vt_rng_uniform(&g, 0.0, 1e-38));
+            else vsr_att_add_dtheta_dt(&r, draw_vec3(&g, 1.0), (float)vt_rng_uniform(&g, 0.0, 1e-3));
+            vsr_quat q = vsr_att_get(&r);
+            if (!vsr_quat_is_finite(q) || norm_dev(q) > 1e-5) ok = false;
+        }
+        VT_CHECK(ok);
+    }
+}
+
+/* Init: q0 normalised; zero or non-finite q0 -> identity, flagged; an
+ * unknown method behaves as EXACT. */
+static void test_init(void)
+{
+    vsr_att s;
+    vsr_att_init(&s, vsr_quat_make(3.0f, 0.0f, 4.0f, 0.0f), VSR_ATT_CONING2);
+    vsr_quat q = vsr_att_get(&s);
+    VT_NEAR(q.w, 0.6, 1e-7);
+    VT_NEAR(q.y, 0.8, 1e-7);
+    VT_CHECK(vsr_att_q0_valid(&s));
+    vsr_att_init(&s, vsr_quat_make(0, 0, 0, 0), VSR_ATT_CONING2);
+    VT_CHECK(same_quat(vsr_att_get(&s), vsr_quat_identity()) && !vsr_att_q0_valid(&s));
+    vsr_att_init(&s, vsr_quat_make(NAN, 0, 0, 1), VSR_ATT_EXACT);
+    VT_CHECK(same_quat(vsr_att_get(&s), vsr_quat_identity()) && !vsr_att_q0_valid(&s));
+    vsr_att_init(&s, vsr_quat_make(1e-30f, 0, 0, 1e-30f), VSR_ATT_EXACT);   /* tiny is fine */
+    VT_NEAR(vsr_att_get(&s).w, 0.70710678, 1e-7);
+    vsr_att u, e;
+    vsr_att_init(&u, vsr_quat_identity(), (vsr_att_method)99);
+    vsr_att_init(&e, vsr_quat_identity(), VSR_ATT_EXACT);
+    vsr_att_add_dtheta(&u, vsr_vec3_make(0.1f, 0.2f, 0.3f));
+    vsr_att_add_dtheta(&e, vsr_vec3_make(0.1f, 0.2f, 0.3f));
+    VT_CHECK(same_quat(vsr_att_get(&u), vsr_att_get(&e)));
+}
+
+/* Gaps and mixed input: a constant rate through a 10-sample gap is still
+ * exact; rate samples followed by delta-angles continue seamlessly. */
+static void test_gap_and_mixed(void)
+{
+    vsr_vec3 w = vsr_vec3_make(0.3f, -0.2f, 0.5f);
+    vsr_att s;
+    vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_CONING3);
+    double t = 0;
+    for (int i = 0; i < 50; i++) {
+        float dt = (i == 20) ? 1e-2f : 1e-3f;
+        vsr_att_add_rate(&s, w, dt);
+        t += (double)dt;
+    }
+    rv wd = rv_of(w);
+    rv ph = { wd.x * t, wd.y * t, wd.z * t };
+    VT_LE(err_of(rv_to_quat(ph), vsr_att_get(&s)), 2e-7);
+    for (int i = 0; i < 30; i++) vsr_att_add_dtheta(&s, vsr_vec3_make(w.x * 1e-3f, w.y * 1e-3f, w.z * 1e-3f));
+    t += 30e-3;
+    rv ph2 = { wd.x * t, wd.y * t, wd.z * t };
+    VT_LE(err_of(rv_to_quat(ph2), vsr_att_get(&s)), 3e-7);
+}
+
+/* vsr_quat_deriv = ½ u (x) (0, w_b) equals d/dt [u (x) Q(w_b t)] at t = 0
+ * (central difference in double): the body-rate convention of seed 4.4. */
+static void test_deriv(void)
+{
+    vt_rng r = vt_rng_make(3);
+    double worst = 0;
+    for (int i = 0; i < 200; i++) {
+        vsr_quat u = draw_unit_quat(&r);
+        vsr_vec3 w = draw_vec3(&r, 5.0);
+        rq ud = rq_of(u);
+        rv wd = rv_of(w);
+        const double h = 1e-5;
+        rv wp = { wd.x * h, wd.y * h, wd.z * h }, wm = { -wd.x * h, -wd.y * h, -wd.z * h };
+        rq p = rq_mul(ud, rv_to_quat(wp)), m = rq_mul(ud, rv_to_quat(wm));
+        rq fd = { (p.w - m.w) / (2 * h), (p.x - m.x) / (2 * h), (p.y - m.y) / (2 * h), (p.z - m.z) / (2 * h) };
+        vsr_quat d = vsr_quat_deriv(u, w);
+        double e = sqrt(pow(d.w - fd.w, 2) + pow(d.x - fd.x, 2) + pow(d.y - fd.y, 2) + pow(d.z - fd.z, 2)) / (rv_norm(wd) * 0.5);
+        if (e > worst) worst = e;
+    }
+    vt_measure("deriv_vs_fd_rel", worst, "");
+    VT_LE(worst, 1e-6);
+    /* not the nav-frame form ½ (0, w) u */
+    vsr_quat u = vsr_quat_normalize(vsr_quat_make(0.4f, 0.3f, -0.8f, 0.2f));
+    vsr_vec3 w = vsr_vec3_make(1, 2, 3);
+    vsr_quat left = vsr_quat_scale(vsr_quat_mul(vsr_quat_from_vec3(w), u), 0.5f), d = vsr_quat_deriv(u, w);
+    VT_CHECK(fabsf(left.x - d.x) + fabsf(left.y - d.y) + fabsf(left.z - d.z) > 0.1f);
+}
+
+void suite_att(void)
+{
+    test_expm1();
+    test_deriv();
+    test_init();
+    test_mid_interval();
+    test_bad_inputs();
+    test_gap_and_mixed();
+    test_orders();
+    test_constant_rate();
+    test_coning_dtheta();
+    test_coning_rate();
+    test_jitter();
+}
