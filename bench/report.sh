@@ -103,6 +103,15 @@ mca_rows() {
     '"$0" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$1" > "$1.out" 2> "$1.err"' "$MCA" {} || true
   gawk '{ if ($1 in first) print first[$1], $2; else first[$1] = $2 }' "$D/mca/sums" |
     while read -r a b; do cp "$a.out" "$b.out"; done
+  # A stack frame opened and closed without a single stack access (gcc 12 leaves
+  # one around by-value float aggregates): its two instructions are waste.
+  for f in "$D"/mca/*.1.s; do
+    [ -e "$f" ] || continue
+    gawk -v k="$(basename "$f" .1.s)" '
+      /^\tsub\tsp, #/ { sub_ = 1 } /^\tadd\tsp, #/ { add_ = 1 }
+      /\[sp|push|pop|stmdb\tsp|ldmia\tsp|vpush|vpop/ { used = 1 }
+      END { if (sub_ && add_ && !used) printf "dead\t%s\n", k }' "$f"
+  done
   while IFS=$'\t' read -r _ k calls ins; do
     sum=0
     for f in "$D/mca/$k".*.s; do
@@ -166,6 +175,9 @@ TXT
         on && /^ +[0-9a-f]+:\t/ { n++; if ($0 ~ /\tbx\tlr|\tpop\t.*pc}|\tldmia.*pc}/) { printf "base\t%s\t%d\n", k, n; on = 0 } }
         /^$/ { on = 0 }' "$D/m4f.dis"
   gawk 'NF == 4 && $3 ~ /^[Tt]$/ { printf "bytes\t%s\t%d\n", $4, strtonum("0x" $2) }' "$D/m4f.sym"
+  # The target unit run's measured normalise error, when make test-target has run.
+  [ -f "${UNIT_LOG:-}" ] && gawk '$1 == "measure" && $2 == "quat" && $3 == "normalize_unit_err" { printf "unit\tquat_normalize\t%s\n", $4 }' "$UNIT_LOG"
+  true
 } | gawk -F'\t' '
   function sym(row) {
     if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
@@ -186,6 +198,8 @@ TXT
   $1 == "tr"    { tcalls[trow[$2]] = $3; tins[trow[$2]] = $4; tcyc[trow[$2]] = $5; next }
   $1 == "base"  { bins[$2] = $3; next }
   $1 == "bytes" { bytes[$2] = $3; next }
+  $1 == "dead"  { dead[trow[$2]] = 1; next }
+  $1 == "unit"  { unit[$2] = $3; next }
   function f1(x) { return x == "" ? "-" : sprintf("%.1f", x) }
   function m4_ins(r) {   # exact executed instructions per call, icount, call - base + the baseline own
     if (!(("m4f", r, "call") in v) || !(kind[r] in bins) || ipt == 0) return ""
@@ -206,8 +220,8 @@ TXT
         (r in cg) ? cg[r] : "-", (s in bytes) ? bytes[s] : "-", f1(m4_ins(r)), f1(m4_cyc(r))
     }
     print "\n## Cortex-M4F targets (gcc -O2 -ffp-contract=fast -fno-math-errno)\n"
-    print "| routine | target | M4F instr/call | M4F cycles/call (llvm-mca) | met |"
-    print "|---|---|--:|--:|---|"
+    print "| routine | target | M4F instr/call | M4F cycles/call (llvm-mca) | met | notes |"
+    print "|---|---|--:|--:|---|---|"
     tgt("quat_mul", 23, 28, "<= 23 instructions, <= 28 cycles")
     tgt("quat_rotate", 24, 27, "<= 24 instructions, <= 27 cycles")
     tgt("quat_normalize", 0, 45, "<= 45 cycles, exact to 2 eps")
@@ -217,8 +231,8 @@ TXT
     print "\n## How each figure is obtained\n"
     print "- **host thr**: " clk["host"] " ticks per call, independent calls over 256 inputs, routine inlined where its header"
     print "  inlines it (throughput). **host lat**: each call takes the previous result (a dependency chain;"
-    print "  conversions as round trips, e.g. from_mat3(to_mat3(q)), listed on from_mat3). **host call**: the"
-    print "  external copy in libversor.a through a function pointer (by-value quaternions cross the x86-64"
+    print "  conversions as round trips, from_mat3(to_mat3(q)) on from_mat3, likewise on to_euler and to_rotvec)."
+    print "  **host call**: the external copy in libversor.a through a function pointer (by-value quaternions cross the x86-64"
     print "  ABI in packed XMM pairs, which is why the small routines are inline). Min of the blocks."
     print "  rdtsc counts at the constant TSC rate, not core cycles."
     print "- **host Ir/call**: `valgrind --tool=callgrind`, inclusive instructions per call of the external copy"
@@ -240,6 +254,10 @@ TXT
     ins = m4_ins(r); cyc = m4_cyc(r); ok = "yes"
     if (imax > 0 && (ins == "" || ins + 0 > imax + 0.05)) ok = "NO"
     if (cyc == "" || cyc + 0 > cmax + 0.05) ok = "NO"
-    printf "| %s | %s | %s | %s | %s |\n", r, text, f1(ins), f1(cyc), ok
+    note = ""
+    if (r in dead) note = "2 of the instructions are a dead `sub sp`/`add sp` pair gcc 12 leaves around by-value float aggregates (gone when inlined)"
+    if (r == "quat_normalize") note = (note == "" ? "" : note "; ") "accuracy: " \
+      ((r in unit) ? unit[r] " eps (make test-target, normalize_unit_err)" : "run make test-target for the measured error")
+    printf "| %s | %s | %s | %s | %s | %s |\n", r, text, f1(ins), f1(cyc), ok, note
   }'
 flags_table

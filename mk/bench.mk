@@ -65,6 +65,6 @@ bench: $(BENCH)/host $(BENCH)/bench-m4f.elf $(BENCH)/trace-m4f.elf bench-flags
 	@arm-none-eabi-objdump -d --no-show-raw-insn $(BENCH)/trace-m4f.elf > $(BENCH)/trace.dis
 	@arm-none-eabi-nm $(BENCH)/trace-m4f.elf > $(BENCH)/trace.sym
 	@arm-none-eabi-nm -S --defined-only $(BENCH_TGT_LIB) > $(BENCH)/m4f.sym
-	@bench/report.sh $(BENCH) > $(BENCH)/cycles.md
+	@UNIT_LOG=$(BUILD)/target/unit.log bench/report.sh $(BENCH) > $(BENCH)/cycles.md
 	@cat $(BENCH)/cycles.md
 	@echo "bench: wrote $(BENCH)/cycles.md"
