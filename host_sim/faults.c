@@ -103,7 +103,7 @@ size_t vsr_faults_sample(vsr_faults *f, const vsr_out_frame *in, size_t n_in, vs
     }
 
     /* The sample after a held (reordered) one is sent unfaulted, then the held frame. */
-    int may_fault = k > 0 && k + 1 < f->n_samples && !f->have_held && n_in > 0;
+    int may_fault = k > 0 && k + VSR_FAULT_TAIL < f->n_samples && !f->have_held && n_in > 0;
     double u = vsr_rng_uniform(&f->rng); /* drawn for every sample: faults don't shift later draws */
     size_t pick = n_in > 0 ? vsr_rng_below(&f->rng, (uint32_t)n_in) : 0;
     uint32_t bit = vsr_rng_below(&f->rng, 8u * 64u);
@@ -136,7 +136,7 @@ size_t vsr_faults_sample(vsr_faults *f, const vsr_out_frame *in, size_t n_in, vs
                 out[j] = out[j + 1];
                 out[j + 1] = t;
                 f->n.reorder_within++;
-            } else if (k + 2 < f->n_samples) {
+            } else {
                 f->held = out[start];
                 f->have_held = 1;
                 n = start;

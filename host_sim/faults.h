@@ -2,8 +2,10 @@
  *
  * Faults are chosen per sample, at most one per sample, so that every
  * injected fault has one predictable effect on the receiving node and the
- * counts can be compared exactly. The first and the last sample are never
- * faulted (the node needs a start, and a loss at the very end is invisible).
+ * counts can be compared exactly. The first sample and the last
+ * VSR_FAULT_TAIL samples are never faulted (the node needs a start, a loss at
+ * the very end is invisible, and a broken sample is given up only when later
+ * samples have completed).
  * With probabilities (per sample) drop, corrupt, dup, reorder, one uniform
  * draw picks:
  *
@@ -57,6 +59,7 @@ typedef struct {
     uint8_t essential;               /* 0 for frames a sample may lack (MAG) */
 } vsr_out_frame;
 
+#define VSR_FAULT_TAIL 3            /* last samples never faulted */
 #define VSR_FAULT_MAX_OUT 4096       /* frames vsr_faults_sample can emit at once (bursts included) */
 
 typedef struct {

@@ -8,7 +8,7 @@
 #include "scenario.h"
 
 #define MAX_TERMS 16
-#define SUBSTEP_MAX_S 50e-6
+#define TUMBLE_STEP_S 1e-3  /* RK4 step of the tumble (|omega_T| h ~ 1e-3: error ~1e-15 a step) */
 
 struct vsr_scn {
     vsr_scn_config c;
@@ -19,7 +19,7 @@ struct vsr_scn {
     double amp[3][MAX_TERMS], w[3][MAX_TERMS], ph[3][MAX_TERMS];
     vsr_dquat q_t;             /* tumble part q_T at t_prev (numerically integrated) */
     double t_prev;
-    vsr_dquat q_first;
+    vsr_dquat q_first, q_init;
     int has_q_first;
     /* replay */
     size_t rows;
@@ -118,9 +118,10 @@ static vsr_dvec3 tumble_dtheta(const vsr_scn *s, double a, double b)
 /* One RK4 step of dq/dt = 1/2 q omega_T(t) from t to t + h (h may be negative). */
 static vsr_dquat tumble_rk4(const vsr_scn *s, vsr_dquat q, double t, double h)
 {
+    vsr_dvec3 w_mid = tumble_omega(s, t + 0.5 * h);
     vsr_dquat k1 = vsr_dq_deriv(q, tumble_omega(s, t));
-    vsr_dquat k2 = vsr_dq_deriv(vsr_dq_add(q, vsr_dq_scale(k1, 0.5 * h)), tumble_omega(s, t + 0.5 * h));
-    vsr_dquat k3 = vsr_dq_deriv(vsr_dq_add(q, vsr_dq_scale(k2, 0.5 * h)), tumble_omega(s, t + 0.5 * h));
+    vsr_dquat k2 = vsr_dq_deriv(vsr_dq_add(q, vsr_dq_scale(k1, 0.5 * h)), w_mid);
+    vsr_dquat k3 = vsr_dq_deriv(vsr_dq_add(q, vsr_dq_scale(k2, 0.5 * h)), w_mid);
     vsr_dquat k4 = vsr_dq_deriv(vsr_dq_add(q, vsr_dq_scale(k3, h)), tumble_omega(s, t + h));
     vsr_dquat d = vsr_dq_add(vsr_dq_add(k1, vsr_dq_scale(k2, 2.0)), vsr_dq_add(vsr_dq_scale(k3, 2.0), k4));
     return vsr_dq_normalize(vsr_dq_add(q, vsr_dq_scale(d, h / 6.0)));
@@ -313,12 +314,13 @@ vsr_scn *vsr_scn_open(const vsr_scn_config *c, char *err, size_t errlen)
     s->t_prev = -(double)s->period_us * 1e-6;
     s->q_t = vsr_dq_identity();
     if (has_tumble(s)) {
-        int n = (int)ceil(-s->t_prev / SUBSTEP_MAX_S);
+        int n = (int)ceil(-s->t_prev / TUMBLE_STEP_S);
         double h = s->t_prev / n;
         for (int i = 0; i < n; i++) s->q_t = tumble_rk4(s, s->q_t, i * h, h);
     }
     s->q_first = vsr_dq_mul(s->c.q0, motion_q(s, 0.0, vsr_dq_identity()));
     s->has_q_first = 1;
+    s->q_init = vsr_dq_normalize(vsr_dq_mul(s->c.q0, motion_q(s, s->t_prev, s->q_t)));
     return s;
 }
 
@@ -332,6 +334,13 @@ void vsr_scn_close(vsr_scn *s)
 uint64_t vsr_scn_count(const vsr_scn *s) { return s->n; }
 
 int vsr_scn_q_first(const vsr_scn *s, vsr_dquat *q_nb) { *q_nb = s->q_first; return s->has_q_first; }
+
+int vsr_scn_q_init(const vsr_scn *s, vsr_dquat *q_nb)
+{
+    if (s->c.kind == VSR_SCN_REPLAY) { *q_nb = s->q_first; return 0; }
+    *q_nb = s->q_init;
+    return 1;
+}
 
 double vsr_scn_rate(const vsr_scn *s)
 {
@@ -360,6 +369,10 @@ static int replay_next(vsr_scn *s, vsr_scn_sample *o)
     return 1;
 }
 
+/* Gauss-Legendre 5-point nodes and weights on [-1, 1]. */
+static const double gl_x[5] = { -0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640 };
+static const double gl_w[5] = { 0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665, 0.2369268850561891 };
+
 int vsr_scn_next(vsr_scn *s, vsr_scn_sample *o)
 {
     if (s->k >= s->n) return 0;
@@ -367,19 +380,24 @@ int vsr_scn_next(vsr_scn *s, vsr_scn_sample *o)
     const vsr_scn_config *c = &s->c;
     uint64_t t_us = t_us_of(s, s->k);
     double a = s->t_prev, b = (double)t_us * 1e-6, h = b - a;
-    int n = 2 * (int)ceil(h / (2.0 * SUBSTEP_MAX_S));
-    double hs = h / n;
-    /* Simpson's rule for the integral of f_b on the sub-step grid. */
+    /* q_T at b: RK4 on sub-steps of at most TUMBLE_STEP_S (the tumble is slow) */
     vsr_dquat q_t = s->q_t;
-    vsr_dvec3 f_a = specific_force(vsr_dq_mul(c->q0, motion_q(s, a, q_t)));
-    vsr_dvec3 dv = f_a;
-    vsr_dvec3 dth = vsr_dv(0.0, 0.0, 0.0);
-    for (int i = 1; i <= n; i++) {
-        double t0 = a + (i - 1) * hs, t1 = (i == n) ? b : a + i * hs;
-        if (has_tumble(s)) q_t = tumble_rk4(s, q_t, t0, t1 - t0);
-        if (c->kind == VSR_SCN_MIXED) dth = vsr_dv_add(dth, gl5_omega(s, t0, t1));
-        vsr_dvec3 f = specific_force(vsr_dq_mul(c->q0, motion_q(s, t1, q_t)));
-        dv = vsr_dv_add(dv, vsr_dv_scale(f, i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)));
+    if (has_tumble(s)) {
+        int n = (int)ceil(h / TUMBLE_STEP_S);
+        for (int i = 0; i < n; i++) {
+            double t0 = a + h * i / n, t1 = (i + 1 == n) ? b : a + h * (i + 1) / n;
+            q_t = tumble_rk4(s, q_t, t0, t1 - t0);
+        }
+    }
+    /* dv = integral of f_b over [a, b], Gauss-Legendre 5 (degree 9); the tumble
+     * part at each node by one RK4 step from a. */
+    vsr_dvec3 dv = vsr_dv(0.0, 0.0, 0.0);
+    double m = 0.5 * (a + b), r = 0.5 * h;
+    for (int i = 0; i < 5; i++) {
+        double t = m + r * gl_x[i];
+        vsr_dquat qt = has_tumble(s) ? tumble_rk4(s, s->q_t, a, t - a) : q_t;
+        vsr_dvec3 f = specific_force(vsr_dq_mul(c->q0, motion_q(s, t, qt)));
+        dv = vsr_dv_add(dv, vsr_dv_scale(f, gl_w[i] * r));
     }
     memset(o, 0, sizeof *o);
     o->k = s->k;
@@ -392,13 +410,13 @@ int vsr_scn_next(vsr_scn *s, vsr_scn_sample *o)
     vsr_scn_omega(s, b, &o->omega_b);
     o->gyro_b = o->omega_b;
     o->f_b = specific_force(o->q_nb);
-    o->dv_b = vsr_dv_scale(dv, hs / 3.0);
+    o->dv_b = dv;
     switch (c->kind) {
     case VSR_SCN_STATIC: o->dtheta_b = vsr_dv(0.0, 0.0, 0.0); break;
     case VSR_SCN_CONSTANT: o->dtheta_b = vsr_dv_scale(c->omega_const, h); break;
     case VSR_SCN_CONING: o->dtheta_b = cone_dtheta(c, a, b); break;
     case VSR_SCN_TUMBLE: o->dtheta_b = tumble_dtheta(s, a, b); break;
-    default: o->dtheta_b = dth; break;
+    default: o->dtheta_b = gl5_omega(s, a, b); break;
     }
     o->has_mag = 1;
     o->mag_b = vsr_dq_rotate_inv(o->q_nb, c->mag_n);

@@ -4,8 +4,10 @@
  * (static), exp(omega t) (constant rate), the classical cone of CONING.md
  * (coning), a smooth random tumble (tumble), or tumble (x) cone (mixed). The
  * body rate omega_b(t) is analytic for all of them; q(t) is analytic except
- * for the tumble part, integrated with RK4 in double on a fine sub-step
- * (<= 50 us). Navigation frame NED, gravity g_n = (0, 0, +9.80665) m/s^2; the
+ * for the tumble part, integrated with RK4 in double (steps <= 1 ms; the
+ * tumble's rate is slow, so that is ~1e-15 rad a step). Increments: closed
+ * forms where they exist, else Gauss-Legendre (5 points) of the analytic rate;
+ * velocity increments by Gauss-Legendre of f_b. Navigation frame NED, gravity g_n = (0, 0, +9.80665) m/s^2; the
  * sensor sits at a fixed point (no translation, no Earth rate), so the
  * specific force is f_b = q_nb^-1 (-g_n). Magnetic field: a fixed m_n.
  *
@@ -91,6 +93,10 @@ int vsr_scn_next(vsr_scn *s, vsr_scn_sample *out);
 int vsr_scn_omega(const vsr_scn *s, double t, vsr_dvec3 *omega_b);
 /* The truth attitude of the first sample (the node's initial attitude); 0 if the scenario has none. */
 int vsr_scn_q_first(const vsr_scn *s, vsr_dquat *q_nb);
+/* The truth attitude at t_{-1}, the start of the first sample's interval
+ * (where an integrator fed from sample 0 on starts); 0 for replay, which has
+ * no truth there (then *q_nb is the first sample's, when it has one). */
+int vsr_scn_q_init(const vsr_scn *s, vsr_dquat *q_nb);
 /* Nominal sample rate, Hz (replay: from the file's first interval). */
 double vsr_scn_rate(const vsr_scn *s);
 

@@ -17,6 +17,27 @@ $(HOST_BUILD)/obj/%.o: host_sim/%.c $(HOST_HDRS) $(wildcard include/versor/*.h)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) -c $< -o $@
 
+# ---- the binaries -------------------------------------------------------------
+
+SIM_BIN   := $(HOST_BUILD)/versor-sim
+NODE_BIN  := $(HOST_BUILD)/versor-node
+CANIO_OBJ := $(HOST_BUILD)/obj/canio.o
+REF_OBJ   := $(HOST_BUILD)/obj/reference.o
+
+# The telemetry module and generated LCM types come from mk/lcm.mk, which is
+# read after this file: its variables are expanded late ($$ + SECONDEXPANSION).
+.SECONDEXPANSION:
+$(HOST_BUILD)/obj/versor_sim.o $(HOST_BUILD)/obj/versor_node.o: HOST_CFLAGS += $(TELEMETRY_CFLAGS)
+$(HOST_BUILD)/obj/versor_sim.o $(HOST_BUILD)/obj/versor_node.o: $$(LCMGEN_C_HDRS)
+
+$(SIM_BIN): $(HOST_BUILD)/obj/versor_sim.o $(SIM_CORE_OBJS) $(CANIO_OBJ) $(REF_OBJ) $$(TELEMETRY_OBJS) $(LIB)
+	$(HOST_CC) -o $@ $^ $(TELEMETRY_LIBS) -lm
+
+$(NODE_BIN): $(HOST_BUILD)/obj/versor_node.o $(CANIO_OBJ) $$(TELEMETRY_OBJS) $(LIB)
+	$(HOST_CC) -o $@ $^ $(TELEMETRY_LIBS) -lm
+
+host: $(SIM_BIN) $(NODE_BIN)
+
 # ---- host-only tests --------------------------------------------------------
 
 TEST_HOST_BIN := $(HOST_BUILD)/test_host

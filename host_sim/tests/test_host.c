@@ -399,14 +399,17 @@ static void audit(int fd, const vsr_fault_cfg *cfg, uint32_t n_samples, vsr_faul
                 fi = fd ? 0 : (int)(o->f.can_id - 0x80);
                 seen->corrupt_frames++;
                 if (fd || fi < 3) seen->corrupt_broken++;
-                if (kk == 0 || kk + 1 == n_samples) first_last_hit++;
+                if (kk == 0 || kk + VSR_FAULT_TAIL >= n_samples) first_last_hit++;
                 touched[kk] = 1;
                 continue;
             }
             touched[kk] = 1;
+            int faulted = 1;
             if ((int64_t)kk == last_k && fi == last_i) seen->dup_frames++;
             else if ((int64_t)kk < last_k) seen->reorder_across++;
             else if ((int64_t)kk == last_k && fi < last_i) seen->reorder_within++;
+            else faulted = 0;
+            if (faulted && (kk == 0 || kk + VSR_FAULT_TAIL >= n_samples)) first_last_hit++;
             intact[kk] |= (uint8_t)(1u << fi);
             if (!((int64_t)kk < last_k)) { last_k = kk; last_i = fi; }
         }
@@ -417,7 +420,7 @@ static void audit(int fd, const vsr_fault_cfg *cfg, uint32_t n_samples, vsr_faul
         if (!touched[k]) {
             seen->drop_samples++;
             seen->drop_frames += n_in;
-            if (k == 0 || k + 1 == n_samples) first_last_hit++;
+            if (k == 0 || k + VSR_FAULT_TAIL >= n_samples) first_last_hit++;
         }
     }
     seen->frames_out = out_total;
