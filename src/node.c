@@ -19,8 +19,8 @@ vsr_node_config vsr_node_config_default(vsr_imu_kind kind)
     c.bridge_max = 5;
     c.healthy_n = 20;
     c.resync_n = 5;
-    c.max_gap_us = 100000u;
-    c.stale_us = 50000u;
+    c.max_gap_us = 0;   /* automatic */
+    c.stale_us = 0;     /* automatic */
     return c;
 }
 
@@ -38,8 +38,8 @@ static bool config_ok(const vsr_node_config *c)
 {
     return c->method <= VSR_ATT_CONING3 && c->recon <= VSR_ATT_RECON_TRAPEZOID &&
            vsr_quat_is_finite(c->q0_nb) && vsr_quat_norm(c->q0_nb) > 0.0f &&
-           c->healthy_n > 0 && c->bridge_max <= 255u && c->resync_n > 0 && c->max_gap_us > 0 && c->stale_us > 0 &&
-           c->period_us <= c->max_gap_us;
+           c->healthy_n > 0 && c->bridge_max <= 255u && c->resync_n > 0 &&
+           (c->max_gap_us == 0 || c->period_us <= c->max_gap_us);
 }
 
 static void att_restart(vsr_node *n, vsr_quat q)
@@ -124,10 +124,32 @@ static void settle_status(vsr_node *n, bool healthy)
     else set_status(n, VSR_NODE_VALID);
 }
 
+/* The thresholds in use: configured, or derived from the period (node.h). */
+static uint64_t max_gap_us(const vsr_node *n)
+{
+    if (n->cfg.max_gap_us != 0) return n->cfg.max_gap_us;
+    return n->h.period_us != 0 ? UINT64_MAX : 100000u;
+}
+
+static uint64_t stale_us(const vsr_node *n)
+{
+    if (n->cfg.stale_us != 0) return n->cfg.stale_us;
+    uint64_t s = 4u * ((uint64_t)n->cfg.bridge_max + 1u) * n->h.period_us;
+    return s > 50000u ? s : 50000u;
+}
+
+/* Largest spacing between two samples of one resync candidate run. */
+static uint64_t resync_gap_us(const vsr_node *n)
+{
+    if (n->cfg.max_gap_us != 0) return n->cfg.max_gap_us;
+    if (n->h.period_us == 0) return 100000u;
+    return ((uint64_t)n->cfg.bridge_max + 2u) * n->h.period_us;
+}
+
 static void check_stale(vsr_node *n, uint64_t now)
 {
     if (!n->have_prev || n->stale) return;
-    if (now > n->rx_last && now - n->rx_last > n->cfg.stale_us) {
+    if (now > n->rx_last && now - n->rx_last > stale_us(n)) {
         n->stale = true;
         n->h.stale_events++;
         mark_invalid(n);
@@ -283,7 +305,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
          * resync_n samples consistent among themselves (a sensor reset, or the
          * current time was a bogus jump ahead): then that run is the timeline. */
         uint64_t dc = 0;
-        if (n->cand && time_after(classic, n->cand_raw, s->time_us, &dc) && dc <= n->cfg.max_gap_us) n->cand_n++;
+        if (n->cand && time_after(classic, n->cand_raw, s->time_us, &dc) && dc <= resync_gap_us(n)) n->cand_n++;
         else { n->cand = true; n->cand_n = 1; }
         n->cand_raw = s->time_us;
         if (n->cand_n < n->cfg.resync_n) {
@@ -316,7 +338,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     uint64_t miss_s = seq_ok ? (uint64_t)(sd - 1u) : miss_t;
     uint64_t lost = miss_s > n->skipped ? miss_s - n->skipped : 0u;
     n->h.samples_lost += (uint32_t)(lost > 0xFFFFFFFFu ? 0xFFFFFFFFu : lost);
-    bool long_gap = d > n->cfg.max_gap_us || miss_t > n->cfg.bridge_max;
+    bool long_gap = d > max_gap_us(n) || miss_t > n->cfg.bridge_max;
     bool bridged = !long_gap && miss_t > 0u;
 
     /* Learn the period from clean consecutive-seq intervals. */

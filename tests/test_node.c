@@ -392,6 +392,30 @@ static void stale_invalid_clipped(void)
     status_checks_health();
 }
 
+/* A 50 Hz sensor with the automatic thresholds: a 100 ms gap of four
+ * samples is bridged, not "long", and 70 ms of silence is not stale. */
+static void low_rate_automatic_thresholds(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    VT_CHECK(c.max_gap_us == 0 && c.stale_us == 0);
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(30, 0, -30);
+    for (int k = 0; k < 30; k++) { send(&se, w, 20000u); se.rx_us += 19000u; }
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(h->period_us == 20000u && LAST.status == VSR_NODE_VALID);
+    (void)vsr_node_poll(&N, se.rx_us + 70000u);
+    VT_CHECK(h->stale_events == 0);
+    for (int k = 0; k < 4; k++) (void)next_sample(&se, w, 20000u);
+    se.rx_us += 100000u;
+    send(&se, w, 20000u);
+    VT_CHECK(h->gaps_bridged == 1 && h->gaps_long == 0 && LAST.status == VSR_NODE_DEGRADED && LAST.bridged == 4);
+    (void)vsr_node_poll(&N, se.rx_us + 470000u);
+    VT_CHECK(h->stale_events == 0);
+    (void)vsr_node_poll(&N, se.rx_us + 490000u);
+    VT_CHECK(h->stale_events == 1 && vsr_node_get_status(&N) == VSR_NODE_INVALID);
+}
+
 /* ---- reordering and interleaving at node level ------------------------ */
 
 static void reorder_interleave(void)
@@ -603,6 +627,7 @@ void suite_node(void)
     duplicates_and_backwards();
     resync_after_bogus_jump();
     stale_invalid_clipped();
+    low_rate_automatic_thresholds();
     reorder_interleave();
     accounting_under_faults();
     garbage();

@@ -47,9 +47,12 @@ typedef struct {
     uint16_t resync_n;        /* consecutive, mutually consistent samples older than the
                                  current time that make the node accept them as its new
                                  timeline (sensor reset, or a bogus jump ahead); default 5 */
-    uint32_t max_gap_us;      /* any interval longer than this is a long gap (also while
-                                 the period is unknown); default 100000 */
-    uint32_t stale_us;        /* no sample for this long (host time) = stale; default 50000 */
+    uint32_t max_gap_us;      /* any interval longer than this is a long gap; 0 (default)
+                                 = automatic: 100 ms while the period is unknown, then
+                                 only the bridge_max rule. Also bounds the spacing
+                                 within a resync run (automatic: bridge_max + 2 periods) */
+    uint32_t stale_us;        /* no sample for this long (host time) = stale; 0 (default)
+                                 = automatic: max(50 ms, 4 (bridge_max + 1) periods) */
 } vsr_node_config;
 
 /* Defaults for an encoding (VSR_IMU_RATE classic or VSR_IMU_DELTA FD). */
