@@ -13,31 +13,42 @@
 
 static rq rq_make(double w, double x, double y, double z) { rq q = { w, x, y, z }; return q; }
 static double err_of(rq truth, vsr_quat est) { return rq_angle_between(truth, rq_of(est)); }
-static double norm_dev(vsr_quat q) { return fabs(rq_norm(rq_of(q)) - 1.0); }
+/* | |q| - 1 |, in float (good to ~1e-7, enough for the 1e-6 bounds; cheap on the target). */
+static double norm_dev(vsr_quat q) { return (double)fabsf(0.5f * (vsr_quat_dot(q, q) - 1.0f)); }
 
 /* ---- classical coning, generated step by step ---------------------------- */
 typedef struct {
     double alpha, Om, t;
     double c, s;           /* cos, sin of the phase Om t + phi0 */
+    double hh, ch, sh;     /* last half step and its cos, sin (cached: uniform steps are cheap) */
+    double sa2, ca2, sa;   /* sin, cos (alpha/2), sin alpha */
     rq q0;                 /* constant offset: 130 deg about (1, 2, 3) */
 } cone;
 
 static const double PHI0 = 0.3;
 
-static void rot_phase(double *c, double *s, double d)   /* (c, s) advanced by angle d, |d| < 0.1 */
+static void rot_phase(double *c, double *s, double cd, double sd)   /* (c, s) advanced by (cd, sd) */
 {
-    double d2 = d * d;
-    double cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
-    double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
     double c2 = *c * cd - *s * sd, s2 = *s * cd + *c * sd;
     *c = c2; *s = s2;
+}
+
+/* cos, sin of the half step d = Om h / 2 < 0.1 by series (no libm call per step). */
+static void half_step(cone *k, double h)
+{
+    if (h == k->hh) return;
+    double d = 0.5 * k->Om * h, d2 = d * d;
+    k->ch = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    k->sh = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+    k->hh = h;
 }
 
 static cone cone_make(double alpha_deg, double f_hz)
 {
     cone k;
     k.alpha = alpha_deg * PI_D / 180.0; k.Om = 2.0 * PI_D * f_hz; k.t = 0.0;
-    k.c = cos(PHI0); k.s = sin(PHI0);
+    k.sa2 = sin(k.alpha / 2); k.ca2 = cos(k.alpha / 2); k.sa = sin(k.alpha);
+    k.c = cos(PHI0); k.s = sin(PHI0); k.hh = -1.0; k.ch = 1.0; k.sh = 0.0;
     double a = 130.0 * PI_D / 180.0, n = sqrt(14.0);
     k.q0 = rq_make(cos(a / 2), sin(a / 2) / n, 2 * sin(a / 2) / n, 3 * sin(a / 2) / n);
     return k;
@@ -45,28 +56,27 @@ static cone cone_make(double alpha_deg, double f_hz)
 
 static rq cone_truth(const cone *k)
 {
-    double s = sin(k->alpha / 2), c = cos(k->alpha / 2);
-    return rq_mul(k->q0, rq_make(c, 0.0, s * k->c, s * k->s));
+    return rq_mul(k->q0, rq_make(k->ca2, 0.0, k->sa2 * k->c, k->sa2 * k->s));
 }
 
 static vsr_vec3 cone_rate(const cone *k)
 {
-    double s = sin(k->alpha / 2);
-    return vsr_vec3_make((float)(-2.0 * k->Om * s * s), (float)(-k->Om * sin(k->alpha) * k->s),
-                         (float)(k->Om * sin(k->alpha) * k->c));
+    double s = k->sa2;
+    return vsr_vec3_make((float)(-2.0 * k->Om * s * s), (float)(-k->Om * k->sa * k->s), (float)(k->Om * k->sa * k->c));
 }
 
 /* Advance by h and return the exact increment over the step. Re-synchronised
  * with sin/cos every 1000 steps against recurrence drift. */
 static vsr_vec3 cone_step(cone *k, double h, long step)
 {
-    double s = sin(k->alpha / 2);
+    double s = k->sa2;
+    half_step(k, h);
     double mc = k->c, ms = k->s;
-    rot_phase(&mc, &ms, 0.5 * k->Om * h);
-    double amp = 2.0 * sin(k->alpha) * sin(0.5 * k->Om * h);
+    rot_phase(&mc, &ms, k->ch, k->sh);
+    double amp = 2.0 * k->sa * k->sh;
     vsr_vec3 d = vsr_vec3_make((float)(-2.0 * k->Om * s * s * h), (float)(-amp * ms), (float)(amp * mc));
     k->c = mc; k->s = ms;
-    rot_phase(&k->c, &k->s, 0.5 * k->Om * h);
+    rot_phase(&k->c, &k->s, k->ch, k->sh);
     k->t += h;
     if (step % 1000 == 999) { k->c = cos(k->Om * k->t + PHI0); k->s = sin(k->Om * k->t + PHI0); }
     return d;
@@ -267,7 +277,7 @@ static void test_constant_rate(void)
  * linear interpolation is exact for the rate, so its error falls as h^4. */
 static rq ref_linear(rq q, rv a, rv b, double T)
 {
-    const int steps = 4000;
+    const int steps = 1000;                  /* error ~(|w| h)^4 ~ 1e-10, far below the measured ones */
     double h = (T + PRE_ROLL) / steps;
     for (int i = 0; i < steps; i++) {
         double t = i * h - PRE_ROLL;
