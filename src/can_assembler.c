@@ -42,8 +42,7 @@ vsr_can_asm_config vsr_can_asm_config_default(vsr_imu_kind kind)
 
 bool vsr_can_asm_init(vsr_can_asm *a, const vsr_can_asm_config *cfg)
 {
-    vsr_can_asm zero = {0};
-    *a = zero;
+    for (size_t i = 0; i < sizeof *a; i++) ((unsigned char *)a)[i] = 0;   /* no 1 KB temporary */
     bool ok = cfg != NULL && (cfg->kind == VSR_IMU_RATE || cfg->kind == VSR_IMU_DELTA) &&
               vsr_can_ids_ok(&cfg->ids) && cfg->timeout_us > 0u && cfg->max_hold < VSR_CAN_ASM_SLOTS;
     a->cfg = ok ? *cfg : vsr_can_asm_config_default(VSR_IMU_RATE);

@@ -49,8 +49,8 @@ static void att_restart(vsr_node *n, vsr_quat q)
 
 bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg)
 {
-    vsr_node zero = {0};
-    *n = zero;
+    /* Zeroed bytewise: a zero temporary would put 2 KB on the stack at -O0. */
+    for (size_t i = 0; i < sizeof *n; i++) ((unsigned char *)n)[i] = 0;
     vsr_node_config c = vsr_node_config_default(cfg != NULL ? cfg->can.kind : VSR_IMU_RATE);
     bool ok = true;
     if (cfg != NULL) {
@@ -176,28 +176,27 @@ static bool time_after(bool classic, uint64_t a, uint64_t b, uint64_t *d)
 static void emit_record(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, uint64_t t, uint32_t seq,
                         float dt_s, uint16_t bridged, bool integrated)
 {
-    vsr_node_output o;
-    o.q_nb = n->q_good;
-    o.rate_b = n->rate_last;
-    o.status = n->h.status;
-    o.seq = seq;
-    o.sample_time_us = t;
-    o.rx_time_us = rx;
-    o.dt_s = dt_s;
-    o.bridged = bridged;
-    o.integrated = integrated;
-    o.sample = *s;
-    o.has_mag = n->has_mag;
-    o.mag_b = n->mag_b;
-    o.mag_seq = n->mag_seq;
     if (n->out_count == VSR_NODE_QUEUE) {
         n->out_head = (uint8_t)((n->out_head + 1u) % VSR_NODE_QUEUE);
         n->out_count--;
         n->h.output_overruns++;
     }
-    n->out[(n->out_head + n->out_count) % VSR_NODE_QUEUE] = o;
+    vsr_node_output *o = &n->out[(n->out_head + n->out_count) % VSR_NODE_QUEUE];   /* filled in place */
+    o->q_nb = n->q_good;
+    o->rate_b = n->rate_last;
+    o->status = n->h.status;
+    o->seq = seq;
+    o->sample_time_us = t;
+    o->rx_time_us = rx;
+    o->dt_s = dt_s;
+    o->bridged = bridged;
+    o->integrated = integrated;
+    o->sample = *s;
+    o->has_mag = n->has_mag;
+    o->mag_b = n->mag_b;
+    o->mag_seq = n->mag_seq;
     n->out_count++;
-    n->last = o;
+    n->last = *o;
     n->have_last = true;
 }
 
