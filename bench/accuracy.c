@@ -302,6 +302,31 @@ static rres run_rate(const coning *c, vsr_att_method m, vsr_att_recon rc, long n
     return r;
 }
 
+/* Exact delta-angles over jittered intervals, with (add_dtheta_dt) or
+ * without (add_dtheta: equal durations assumed) their durations. */
+static rres run_jitter_dtheta(const coning *c, vsr_att_method m, bool with_dt, long n, double jitter, unsigned seed)
+{
+    rres r; memset(&r, 0, sizeof r);
+    vsr_att s;
+    vsr_att_init(&s, dq_to_f(coning_truth(c, 0.0)), m);
+    lsq l = { 0 };
+    double t = 0.0;
+    srand(seed);
+    for (long k = 1; k <= n; k++) {
+        float dt = (float)(c->h * (1.0 + jitter * (2.0 * rand() / (double)RAND_MAX - 1.0)));
+        vsr_vec3 d = dv_to_f(coning_dtheta(c, t, (double)dt));
+        t += (double)dt;
+        if (with_dt) vsr_att_add_dtheta_dt(&s, d, dt); else vsr_att_add_dtheta(&s, d);
+        if (k % CHECK_EVERY == 0 || k == n) {
+            double e = err_angle(coning_truth(c, t), dq_of(vsr_att_get(&s)));
+            lsq_add(&l, t, e);
+            r.err = e;
+        }
+    }
+    r.drift = lsq_slope(&l);
+    return r;
+}
+
 /* Double re-implementation of the reconstructions at uniform spacing, with
  * the two-sample update: the algorithm's own drift for rate input. */
 static double run_rate_double(const coning *c, vsr_att_method m, int cubic, long n)
@@ -436,12 +461,18 @@ int main(int argc, char **argv)
         out("| %s | %s | %.3e | %s | %.3e | %.3e | %.1e |\n", mname(rr[i].m), rr[i].name, x.drift, dd, x.err60, x.err, x.maxnorm);
     }
     out("\n## Jitter (variable dt)\n\n");
-    out("Same coning, dt uniform in 1 ms +- 20 %%, %ld rate samples, the library told each dt.\n\n", nr);
+    out("Same coning, dt uniform in 1 ms +- 20 %%, %ld samples (rates at the jittered times, or exact delta-angles over the jittered intervals), the library told each dt.\n\n", nr);
     out("| method | reconstruction | drift (rad/s) | error 1000 s |\n|---|---|---|---|\n");
     for (size_t i = 3; i < sizeof rr / sizeof rr[0]; i++) {
         rres x = run_rate(&c, rr[i].m, rr[i].rc, nr, 0.2, 7);
         out("| %s | %s | %.3e | %.3e |\n", mname(rr[i].m), rr[i].name, x.drift, x.err);
     }
+    for (int m = VSR_ATT_CONING2; m <= VSR_ATT_CONING3; m++)
+        for (int wd = 0; wd < 2; wd++) {
+            rres x = run_jitter_dtheta(&c, (vsr_att_method)m, wd != 0, N_LONG, 0.2, 7);
+            out("| %s | delta-angles, %s | %.3e | %.3e |\n", mname((vsr_att_method)m),
+                wd ? "vsr_att_add_dtheta_dt (durations known)" : "vsr_att_add_dtheta (equal durations assumed)", x.drift, x.err);
+        }
     out("\n%s\n", fails ? "SOME TARGETS FAILED" : "All targets met.");
     if (md) fclose(md);
     return fails ? 1 : 0;

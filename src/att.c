@@ -454,23 +454,27 @@ static bool take_dtheta(vsr_att *s, vsr_vec3 dtheta)
     return true;
 }
 
+/* Any method, any previous input: checks, then the common path. */
+static void add_dtheta_any(vsr_att *s, vsr_vec3 dtheta)
+{
+    if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+}
+
 void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta)
 {
-    if (!take_dtheta(s, dtheta)) return;
-    if (s->method == VSR_ATT_CONING2) {
-        /* The hot path (CAN FD delta-angles), kept straight: what feed does
-         * for CONING2 without durations. */
-        if (s->n_dth == 0) {
-            s->dth[0] = dtheta; s->dth_dur[0] = 0.0f; s->n_dth = 1;
-            s->phi_pend = dtheta; s->pend = 1;
-            return;
-        }
-        s->n_dth = 0; s->pend = 0;
-        acc_quat(s, vsr_quat_mul(s->q_hi, vsr_rotvec_expm1(coning2(s->dth[0], dtheta, 2.0f / 3.0f))));
-        if (++s->since_renorm >= VSR_ATT_RENORM_EVERY) renormalize(s);
+    if (s->method != VSR_ATT_CONING2 || s->input != INPUT_DTHETA) { add_dtheta_any(s, dtheta); return; }
+    /* The hot path (CAN FD delta-angles), kept straight and call-free: what
+     * take_dtheta and feed do for CONING2 after delta-angle samples. */
+    if (!(vsr_vec3_dot(dtheta, dtheta) <= MAX_STEP2)) { s->rejected++; return; }
+    s->accepted++;
+    if (s->n_dth == 0) {
+        s->dth[0] = dtheta; s->dth_dur[0] = 0.0f; s->n_dth = 1;
+        s->phi_pend = dtheta; s->pend = 1;
         return;
     }
-    feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+    s->n_dth = 0; s->pend = 0;
+    acc_quat(s, vsr_quat_mul(s->q_hi, vsr_rotvec_expm1(coning2(s->dth[0], dtheta, 2.0f / 3.0f))));
+    if (++s->since_renorm >= VSR_ATT_RENORM_EVERY) renormalize(s);
 }
 
 void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt)
