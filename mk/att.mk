@@ -16,3 +16,6 @@ bench-accuracy: $(BENCH_ACC)
 	@start=$$(date +%s.%N); $(BENCH_ACC) $(BENCH_ACC_MD); status=$$?; \
 	awk -v a=$$start -v b=$$(date +%s.%N) 'BEGIN { printf "bench-accuracy: %.1f s, table in $(BENCH_ACC_MD)\n", b - a }'; \
 	exit $$status
+
+# `make bench` (mk/bench.mk) is "cycle and accuracy benchmarks": add this one.
+bench: bench-accuracy

@@ -7,15 +7,21 @@
  * q_hi + q_lo (double-float), updated additively, q += q (x) (Q(phi) - 1),
  * with the rounding error of every add carried in q_lo (TwoSum). The naive
  * q = normalize(q (x) Q(phi)) rounds every component to 6e-8 on every step
- * and drifts ~1 deg in 1000 s of coning; this form stays within ~1e-7 rad of
- * the algorithm's own (double-precision) result. Renormalisation is additive
+ * and drifts ~1 deg in 1000 s of coning; this form stays within ~1e-6 rad of
+ * the algorithm's own (double-precision) result over 1e6 samples (bench:
+ * CONING2 +3e-7 rad, CONING3 1e-6 rad). The delta-angle path of
+ * vsr_att_add_dtheta is lean (no division, no trig); the rate path and
+ * vsr_att_add_dtheta_dt also carry the rounding of the increment and of
+ * Q(phi) - 1 (fmaf), which a constant rate would otherwise repeat every
+ * sample (a 3e-8 scale error on the lean path). Renormalisation is additive
  * too (q += c q, a pure scaling, so it cannot turn the attitude): every
  * update for EULER and RK4, every VSR_ATT_RENORM_EVERY updates otherwise.
  *
  * Inputs are checked: a sample with a non-finite component, an increment
  * |dtheta| or |omega| dt above VSR_ATT_MAX_STEP, or a dt that is not a finite
  * positive number is ignored and counted (vsr_att_rejected); the state never
- * becomes NaN. Use one input kind per state (see vsr_att_add_dtheta). */
+ * becomes NaN. Mixing inputs on one state works (see vsr_att_add_dtheta) but
+ * is meant for switching sources, not for interleaving them. */
 #ifndef VERSOR_ATT_H
 #define VERSOR_ATT_H
 #include "types.h"
