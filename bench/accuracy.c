@@ -381,6 +381,45 @@ static void run_constant(long n, double *err_given, double *err_exact_math, doub
     *err_exact_math = err_angle(tm, qe);
 }
 
+/* ---- 4. orders: rate linear in time, step halved -------------------------- */
+static dq ref_linear(dq q, dv a, dv b, double t0, double T)
+{
+    const int steps = 20000;
+    double h = (T - t0) / steps;
+    for (int i = 0; i < steps; i++) {
+        double t = t0 + i * h, ts[4] = { t, t + h / 2, t + h / 2, t + h }, cs[4] = { 0, 0.5, 0.5, 1 };
+        dq k[4];
+        for (int j = 0; j < 4; j++) {
+            dq qj = q;
+            if (j) { qj.w += cs[j] * h * k[j - 1].w; qj.x += cs[j] * h * k[j - 1].x; qj.y += cs[j] * h * k[j - 1].y; qj.z += cs[j] * h * k[j - 1].z; }
+            dq p = dq_mul(qj, (dq){ 0.0, a.x + b.x * ts[j], a.y + b.y * ts[j], a.z + b.z * ts[j] });
+            k[j] = (dq){ 0.5 * p.w, 0.5 * p.x, 0.5 * p.y, 0.5 * p.z };
+        }
+        q.w += h / 6 * (k[0].w + 2 * k[1].w + 2 * k[2].w + k[3].w);
+        q.x += h / 6 * (k[0].x + 2 * k[1].x + 2 * k[2].x + k[3].x);
+        q.y += h / 6 * (k[0].y + 2 * k[1].y + 2 * k[2].y + k[3].y);
+        q.z += h / 6 * (k[0].z + 2 * k[1].z + 2 * k[2].z + k[3].z);
+    }
+    return dq_normalize(q);
+}
+
+/* Rate samples of w = a + b t at t = i T/n (i = 1..n) after one at t = 0
+ * over a 1 us pre-roll (so the rate is known from the start). */
+static double run_order(vsr_att_method m, int n)
+{
+    dq q0 = dq_normalize((dq){ 0.9, 0.1, -0.3, 0.3 });
+    dv a = { 1.5, -1.0, 0.6 }, b = { -1.2, 1.6, 1.2 };
+    const double T = 2.0, pre = 1e-6;
+    vsr_att s;
+    vsr_att_init(&s, dq_to_f(q0), m);
+    vsr_att_add_rate(&s, dv_to_f(a), (float)pre);
+    for (int i = 1; i <= n; i++) {
+        double t = T * i / n;
+        vsr_att_add_rate(&s, dv_to_f(dv_add(a, dv_scale(b, t))), (float)(T / n));
+    }
+    return err_angle(ref_linear(q0, a, b, -pre, T), dq_of(vsr_att_get(&s)));
+}
+
 int main(int argc, char **argv)
 {
     const char *path = argc > 1 ? argv[1] : NULL;
@@ -391,7 +430,7 @@ int main(int argc, char **argv)
     out("Classical coning (CONING.md): alpha = 1 deg, f = 10.0123 Hz, q0 = 130 deg about (1, 2, 3), "
         "exact delta-angles at 1 kHz, %ld samples (%.3f s). Error = angle of truth* (x) estimate.\n\n", N_LONG, N_LONG * c.h);
     out("## Delta-angle input, every method\n\n");
-    out("| method | drift, double (rad/s) | theory (rad/s) | drift/theory | error double 1000 s | float drift (rad/s) | float error 60 s | float error 1000 s | naive float 1000 s | max ||q|-1| |\n");
+    out("| method | drift, double (rad/s) | theory (rad/s) | drift/theory | error double 1000 s | float drift (rad/s) | float error 60 s | float error 1000 s | naive float 1000 s | max abs(norm - 1) |\n");
     out("|---|---|---|---|---|---|---|---|---|---|\n");
     dres res[5];
     for (int m = 0; m < 5; m++) {
@@ -403,8 +442,8 @@ int main(int argc, char **argv)
     }
     out("\nTheory: eps_N = a^2 W (W h)^(2N) N! / (2^(N+1) (2N+1)!!). EULER renormalised is a rotation by "
         "2 atan(|dth|/2) about dth, so one-sample like EXACT; RK4 here runs over two samples on the linear "
-        "rate that matches both increments, which reproduces the two-sample coning term. Both are first / "
-        "fourth order in the ODE's step sense; in the coning sense they are N = 1 and N = 2.\n\n");
+        "rate that matches both increments, which reproduces the two-sample coning term. In the ODE's step "
+        "sense EULER is first order and RK4 fourth (see Orders below); in the coning sense they are N = 1 and N = 2.\n\n");
 
     /* CONING3's own drift at alpha = 1 deg, 10 Hz sits near the ~a^4 floor: check at 0.1 deg, 50 Hz. */
     coning c3 = coning_make(0.1, 50.0, 1e-3);
@@ -436,7 +475,7 @@ int main(int argc, char **argv)
     run_constant(nr, &ce, &cm, &cn);
     if (cn > mx) mx = cn;
     TARGET("constant 100 deg/s, EXACT, 1e6 rate samples: error (rad)", ce, "1e-4", ce <= 1e-4);
-    TARGET("all: max | |q| - 1 | (delta-angle runs, constant rate)", mx, "1e-5", mx <= 1e-5);
+    TARGET("all: max abs(norm - 1), every sample of the delta-angle runs, constant rate", mx, "1e-5", mx <= 1e-5);
     out("\nConstant rate: error against the truth of the inputs as given (float rate, float dt = %.10g s) %.3e rad; "
         "against the exact-math rate and 1 ms (includes the caller's float rounding of omega and dt) %.3e rad.\n\n",
         (double)0.001f, ce, cm);
@@ -444,7 +483,7 @@ int main(int argc, char **argv)
     out("## Rate input (MEMS gyros): reconstruction of increments\n\n");
     out("Rate samples of the same coning at 1 kHz, %ld samples; error of vsr_att_get at each sample time "
         "(for RECON_CUBIC the last interval is the provisional quadratic, so no latency).\n\n", nr);
-    out("| method | reconstruction | float drift (rad/s) | double drift, same algorithm (rad/s) | error 60 s | error 1000 s | max ||q|-1| |\n|---|---|---|---|---|---|---|\n");
+    out("| method | reconstruction | float drift (rad/s) | double drift, same algorithm (rad/s) | error 60 s | error 1000 s | max abs(norm - 1) |\n|---|---|---|---|---|---|---|\n");
     struct { vsr_att_method m; vsr_att_recon rc; const char *name; int cubic; } rr[] = {
         { VSR_ATT_EULER, VSR_ATT_RECON_CUBIC, "w[k] dt (rectangle)", -1 },
         { VSR_ATT_RK4, VSR_ATT_RECON_CUBIC, "linear rate, RK4 per sample", -1 },
@@ -473,6 +512,15 @@ int main(int argc, char **argv)
             out("| %s | delta-angles, %s | %.3e | %.3e |\n", mname((vsr_att_method)m),
                 wd ? "vsr_att_add_dtheta_dt (durations known)" : "vsr_att_add_dtheta (equal durations assumed)", x.drift, x.err);
         }
+    out("\n## Orders (rate input, w = a + b t with a, b not parallel, 2 s, step halved)\n\n");
+    out("| method | h | error (rad) | error at h/2 | ratio | order |\n|---|---|---|---|---|---|\n");
+    struct { vsr_att_method m; int n; } ord[] = { { VSR_ATT_EULER, 100 }, { VSR_ATT_RK4, 10 }, { VSR_ATT_EXACT, 100 } };
+    for (int i = 0; i < 3; i++) {
+        double e1 = run_order(ord[i].m, ord[i].n), e2 = run_order(ord[i].m, 2 * ord[i].n);
+        out("| %s | %.3g s | %.3e | %.3e | %.2f | %.2f |\n", mname(ord[i].m), 2.0 / ord[i].n, e1, e2, e1 / e2, log(e1 / e2) / log(2.0));
+    }
+    out("\nEULER: first order; RK4 (linear rate between samples): fourth; EXACT with the cubic "
+        "reconstruction: second (one-sample, the non-commutativity it ignores).\n");
     out("\n%s\n", fails ? "SOME TARGETS FAILED" : "All targets met.");
     if (md) fclose(md);
     return fails ? 1 : 0;
