@@ -40,8 +40,9 @@ static vsr_quat scale_to_unit_range(vsr_quat q, int *e)
     return vsr_quat_make(ldexpf(q.w, -*e), ldexpf(q.x, -*e), ldexpf(q.y, -*e), ldexpf(q.z, -*e));
 }
 
-float vsr_quat_norm_scaled(vsr_quat q)
+float vsr_quat_norm_scaled(float w, float x, float y, float z)
 {
+    vsr_quat q = vsr_quat_make(w, x, y, z);
     if (!vsr_quat_is_finite(q)) {
         if (isnan(q.w) || isnan(q.x) || isnan(q.y) || isnan(q.z)) return q.w + q.x + q.y + q.z;
         return INFINITY;
@@ -52,16 +53,18 @@ float vsr_quat_norm_scaled(vsr_quat q)
     return ldexpf(sqrtf(vsr_quat_dot(s, s)), e);
 }
 
-vsr_quat vsr_quat_normalize_scaled(vsr_quat q)
+vsr_quat vsr_quat_normalize_scaled(float w, float x, float y, float z)
 {
+    vsr_quat q = vsr_quat_make(w, x, y, z);
     if (!vsr_quat_is_finite(q) || !(max_abs4(q) > 0.0f)) return vsr_quat_identity();
     int e;
     vsr_quat s = scale_to_unit_range(q, &e);
     return vsr_quat_scale(s, 1.0f / sqrtf(vsr_quat_dot(s, s)));
 }
 
-vsr_quat vsr_quat_inv_scaled(vsr_quat q)
+vsr_quat vsr_quat_inv_scaled(float w, float x, float y, float z)
 {
+    vsr_quat q = vsr_quat_make(w, x, y, z);
     if (!vsr_quat_is_finite(q) || !(max_abs4(q) > 0.0f)) return vsr_quat_make(0.0f, 0.0f, 0.0f, 0.0f);
     int e;
     vsr_quat s = scale_to_unit_range(q, &e);

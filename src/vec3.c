@@ -10,8 +10,9 @@ extern inline vsr_vec3 vsr_vec3_cross(vsr_vec3 a, vsr_vec3 b);
 extern inline float    vsr_vec3_norm(vsr_vec3 v);
 extern inline bool     vsr_vec3_is_finite(vsr_vec3 v);
 
-float vsr_vec3_norm_scaled(vsr_vec3 v)
+float vsr_vec3_norm_scaled(float x, float y, float z)
 {
+    vsr_vec3 v = vsr_vec3_make(x, y, z);
     if (isnan(v.x) || isnan(v.y) || isnan(v.z)) return v.x + v.y + v.z;
     if (isinf(v.x) || isinf(v.y) || isinf(v.z)) return INFINITY;
     float m = fabsf(v.x);

@@ -7,10 +7,12 @@
 #include "types.h"
 
 /* Slow paths of norm/normalize/inv, out of line: zero, non-finite, or
- * components beyond 2^+-50 that would overflow or underflow when squared. */
-float    vsr_quat_norm_scaled(vsr_quat q);
-vsr_quat vsr_quat_normalize_scaled(vsr_quat q);
-vsr_quat vsr_quat_inv_scaled(vsr_quat q);
+ * components beyond 2^+-50 that would overflow or underflow when squared.
+ * They take the four components as floats so that the inline fast path
+ * reaches them with a plain tail call (no struct copies on the stack). */
+float    vsr_quat_norm_scaled(float w, float x, float y, float z);
+vsr_quat vsr_quat_normalize_scaled(float w, float x, float y, float z);
+vsr_quat vsr_quat_inv_scaled(float w, float x, float y, float z);
 
 /* Squared norms in [2^-100, 2^100] take the fast path; outside it (or NaN) the
  * scaled path keeps full precision for |components| from 1e-37 to 1e38. */
@@ -61,16 +63,19 @@ VSR_INLINE float vsr_quat_norm(vsr_quat q)
 {
     float s = vsr_quat_dot(q, q);
     if (s >= VSR_QUAT_FAST_MIN && s <= VSR_QUAT_FAST_MAX) return sqrtf(s);
-    return vsr_quat_norm_scaled(q);
+    return vsr_quat_norm_scaled(q.w, q.x, q.y, q.z);
 }
 
 /* q / |q|. Zero or non-finite q -> identity (never NaN): test first with
  * vsr_quat_is_finite / vsr_quat_norm if that case matters to the caller. */
 VSR_INLINE vsr_quat vsr_quat_normalize(vsr_quat q)
 {
-    float s = vsr_quat_dot(q, q);
-    if (s >= VSR_QUAT_FAST_MIN && s <= VSR_QUAT_FAST_MAX) return vsr_quat_scale(q, 1.0f / sqrtf(s));
-    return vsr_quat_normalize_scaled(q);
+    float s = (q.w * q.w + q.x * q.x) + (q.y * q.y + q.z * q.z);
+    if (!(s >= VSR_QUAT_FAST_MIN && s <= VSR_QUAT_FAST_MAX)) return vsr_quat_normalize_scaled(q.w, q.x, q.y, q.z);
+    /* 1/|q| as sqrt(s) * (1/s): the square root and the division do not
+     * depend on each other, so an FPU can overlap them (three roundings,
+     * still within 2 eps of unit norm, measured). */
+    return vsr_quat_scale(q, sqrtf(s) * (1.0f / s));
 }
 
 /* q^-1 = conj(q) / |q|^2 (seed 3.1.1). Zero q -> zero quaternion; non-finite
@@ -79,7 +84,7 @@ VSR_INLINE vsr_quat vsr_quat_inv(vsr_quat q)
 {
     float s = vsr_quat_dot(q, q);
     if (s >= VSR_QUAT_FAST_MIN && s <= VSR_QUAT_FAST_MAX) return vsr_quat_scale(vsr_quat_conj(q), 1.0f / s);
-    return vsr_quat_inv_scaled(q);
+    return vsr_quat_inv_scaled(q.w, q.x, q.y, q.z);
 }
 
 /* Left quotient q^-1 p = conj(q) p / |q|^2, the X with q X = p (seed 3.1.1).

@@ -34,9 +34,9 @@ vsr_vec3 vsr_quat_to_rotvec(vsr_quat u);
  * or angle -> identity. */
 vsr_quat vsr_quat_from_axis_angle(vsr_vec3 axis, float angle);
 
-/* The direction cosine matrix of u = q_ab: M v_b == vsr_quat_rotate(u, v_b),
- * so C(q1 q2) = C(q1) C(q2). u should be unit; like vsr_quat_rotate, a
- * non-unit u gives |u|^2 times the rotation (no hidden normalisation). */
+/* The direction cosine matrix of a unit u = q_ab: M v_b == vsr_quat_rotate(u, v_b),
+ * so C(q1 q2) = C(q1) C(q2). Written as 1 - 2(y^2 + z^2), ...: u must be unit
+ * to float precision (normalise first otherwise); no hidden normalisation. */
 vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
 
 /* The quaternion of M (w >= 0). Shepperd's method picks the best-conditioned

@@ -6,7 +6,7 @@
 #include "types.h"
 
 /* |v| when |v|^2 would underflow or overflow, or v is non-finite (NaN stays NaN). */
-float vsr_vec3_norm_scaled(vsr_vec3 v);
+float vsr_vec3_norm_scaled(float x, float y, float z);
 
 VSR_INLINE vsr_vec3 vsr_vec3_make(float x, float y, float z)
 { vsr_vec3 v; v.x = x; v.y = y; v.z = z; return v; }
@@ -25,7 +25,7 @@ VSR_INLINE float vsr_vec3_norm(vsr_vec3 v)
 {
     float s = vsr_vec3_dot(v, v);
     if (s >= 0x1p-100f && s <= 0x1p+100f) return sqrtf(s);
-    return vsr_vec3_norm_scaled(v);
+    return vsr_vec3_norm_scaled(v.x, v.y, v.z);
 }
 
 VSR_INLINE bool vsr_vec3_is_finite(vsr_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
