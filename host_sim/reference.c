@@ -76,13 +76,36 @@ static int cubic_final(const vsr_ref *r, vsr_dvec3 *out)
     return 1;
 }
 
+/* Integral over [t0, t1] of the quadratic through the samples at t1, t2, t3
+ * (h1 = t1 - t0, h2 = t2 - t1, h3 = t3 - t2): the first interval, which has
+ * no sample at its start, extrapolated back (Lagrange weights). */
+static vsr_dvec3 first_interval(const vsr_dvec3 *w1, const vsr_dvec3 *w2, const vsr_dvec3 *w3, double h1, double h2, double h3)
+{
+    double x1 = 0.0, x2 = h2, x3 = h2 + h3, a = -h1, b = 0.0;   /* nodes and limits, origin at t1 */
+    /* integral of (x - p)(x - q) from a to b */
+#define IPQ(p, q) ((b * b * b - a * a * a) / 3.0 - ((p) + (q)) * (b * b - a * a) / 2.0 + (p) * (q) * (b - a))
+    double c1 = IPQ(x2, x3) / ((x1 - x2) * (x1 - x3));
+    double c2 = IPQ(x1, x3) / ((x2 - x1) * (x2 - x3));
+    double c3 = IPQ(x1, x2) / ((x3 - x1) * (x3 - x2));
+#undef IPQ
+    return vsr_dv_add(vsr_dv_add(vsr_dv_scale(*w1, c1), vsr_dv_scale(*w2, c2)), vsr_dv_scale(*w3, c3));
+}
+
 static void add_rate(vsr_ref *r, vsr_dvec3 w, double dt)
 {
     if (!(dt > 0.0)) return;
     r->w[0] = r->w[1]; r->w[1] = r->w[2]; r->w[2] = r->w[3]; r->w[3] = w;
     r->dt[0] = r->dt[1]; r->dt[1] = r->dt[2]; r->dt[2] = dt;
     if (r->n_rate < 4) r->n_rate++;
-    if (r->n_rate == 1) { feed(r, vsr_dv_scale(w, dt)); return; }
+    if (r->n_rate == 1) { r->phi_pend = vsr_dv_scale(w, dt); r->pend = 1; return; }
+    if (r->n_rate == 2) {
+        /* provisional only: first interval by the line through samples 1, 2 */
+        vsr_dvec3 first = vsr_dv_scale(vmad(r->w[2], vsr_dv_sub(r->w[2], r->w[3]), 0.5 * r->dt[1] / r->dt[2]), r->dt[1]);
+        r->phi_pend = compose2(first, interval_integral(NULL, r->w[2], r->w[3], NULL, dt, 1.0, 1.0));
+        r->pend = 1;
+        return;
+    }
+    if (r->n_rate == 3) feed(r, first_interval(&r->w[1], &r->w[2], &r->w[3], r->dt[0], r->dt[1], r->dt[2]));
     vsr_dvec3 fin;
     if (cubic_final(r, &fin)) feed(r, fin);
     r->phi_pend = compose2(open_phi(r), newest_interval(r));

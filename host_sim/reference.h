@@ -9,8 +9,8 @@
  * vectors phi = d1 + d2 + (2/3) d1 x d2, q <- q (x) Q(phi). CAN FD: the
  * increments are the delta-angles. Classic CAN (rates): increments from
  * VSR_ATT_RECON_CUBIC, the integral of the cubic through four rate samples,
- * final one sample late; the first interval takes the rate as constant
- * before the first sample; q after the newest sample is the committed q
+ * final one sample late; the first interval (no sample at its start) is the
+ * quadratic through the first three samples extrapolated back; q after the newest sample is the committed q
  * propagated over the open increments and the provisional newest interval
  * (quadratic through the last three samples). Start as the node (node.h):
  * q at the first sample, which is not integrated; feed samples 1, 2, ... */

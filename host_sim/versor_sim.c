@@ -10,6 +10,8 @@
 #include <time.h>
 #include "versor/can_imu.h"
 #include "versor/vec3.h"
+#include "versor/node.h"
+#include "versor/quat.h"
 #include "canio.h"
 #include "faults.h"
 #include "imu_model.h"
@@ -31,6 +33,9 @@ static const char usage[] =
 "  --seed N             scenario, noise and fault seed                     [1]\n"
 "  --fault SPEC         drop=P,corrupt=P,dup=P,reorder=P,burst=N[,bursts=K] (faults.h)\n"
 "  --lcm URL            LCM URL (default $LCM_DEFAULT_URL or LCM's); --no-lcm: none\n"
+"  --pregen             with --fast: generate every frame first, then send (measures\n"
+"                       the receiver, not the generator; no truth on LCM)\n"
+"  --no-reference       skip the accuracy references (ref.* lines; saves CPU)\n"
 "  --info               print the scenario's first truth and size, send nothing\n"
 "  --quiet              no progress on stderr\n"
 "scenario: --q0 w,x,y,z  --cone-angle A --cone-freq HZ --cone-phase A\n"
@@ -48,7 +53,7 @@ typedef struct {
     char iface[64];
     vsr_scn_config scn;
     char scn_name[256];
-    int fast, fd, info, quiet, no_lcm;
+    int fast, fd, info, quiet, no_lcm, no_reference, pregen;
     double max_rate;
     uint64_t seed;
     vsr_fault_cfg fault;
@@ -170,11 +175,11 @@ static void apply(sim_opts *o, const char *key, const char *val, int depth)
         int k = vsr_scn_kind_parse(val);
         if (k >= 0) { o->scn.kind = (vsr_scn_kind)k; snprintf(o->scn_name, sizeof o->scn_name, "%s", val); }
         else {
-            const char *base = strrchr(val, '/');
+            load_file(o, val, depth);
+            const char *base = strrchr(val, '/');   /* the file's name names the run */
             snprintf(o->scn_name, sizeof o->scn_name, "%s", base ? base + 1 : val);
             char *dot = strrchr(o->scn_name, '.');
             if (dot) *dot = '\0';
-            load_file(o, val, depth);
         }
     }
     else if (strcmp(key, "duration") == 0) o->scn.duration_s = num(key, val);
@@ -185,6 +190,8 @@ static void apply(sim_opts *o, const char *key, const char *val, int depth)
     else if (strcmp(key, "info") == 0) o->info = (int)num(key, val);
     else if (strcmp(key, "quiet") == 0) o->quiet = (int)num(key, val);
     else if (strcmp(key, "no-lcm") == 0) o->no_lcm = (int)num(key, val);
+    else if (strcmp(key, "no-reference") == 0) o->no_reference = (int)num(key, val);
+    else if (strcmp(key, "pregen") == 0) o->pregen = (int)num(key, val);
     else if (strcmp(key, "seed") == 0) { o->seed = (uint64_t)num(key, val); o->scn.seed = o->seed; }
     else if (strcmp(key, "fault") == 0) {
         memset(&o->fault, 0, sizeof o->fault);
@@ -222,7 +229,7 @@ static void apply(sim_opts *o, const char *key, const char *val, int depth)
 
 static int is_flag(const char *key)
 {
-    static const char *const flags[] = { "fast", "fd", "info", "quiet", "no-lcm", "replay-ned" };
+    static const char *const flags[] = { "fast", "fd", "info", "quiet", "no-lcm", "replay-ned", "no-reference", "pregen" };
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; i++)
         if (strcmp(key, flags[i]) == 0) return 1;
     return 0;
@@ -264,17 +271,48 @@ static uint64_t now_ns(void)
 }
 
 #define TX_BATCH (2 * VSR_FAULT_MAX_OUT)
+#define FAST_FLUSH 64   /* --fast: frames per sendmmsg (whole samples) */
 static struct canfd_frame tx[TX_BATCH];
 static uint8_t tx_fd[TX_BATCH];
 
+typedef struct {
+    size_t n;
+    uint64_t sent, failed, retries, calls;
+} tx_queue;
+
 /* Sends the queued frames; a frame that could not be sent within 2 s is
  * counted as failed (never silently lost). */
-static void flush_tx(vsr_canio *can, size_t *ntx, uint64_t *sent, uint64_t *failed, uint64_t *retries, uint64_t *calls)
+static void flush_tx(vsr_canio *can, tx_queue *q)
 {
-    size_t k = vsr_canio_send_batch(can, tx, tx_fd, *ntx, 2000, retries, calls);
-    *sent += k;
-    *failed += *ntx - k;
-    *ntx = 0;
+    size_t k = vsr_canio_send_batch(can, tx, tx_fd, q->n, 2000, &q->retries, &q->calls);
+    q->sent += k;
+    q->failed += q->n - k;
+    q->n = 0;
+}
+
+/* One sample's frames to the bus. Real time: at its instant `due_rt` (ns),
+ * in one sendmmsg. Fast: whole samples batched, paced to --max-rate when
+ * given (sample index k since t_start = due_rt). A sample's frames are never
+ * split over two calls (a pause between them would look like a bus fault). */
+static void send_sample(const sim_opts *o, vsr_canio *can, const vsr_out_frame *out, size_t nout,
+                        uint64_t k, uint64_t due_rt, tx_queue *q)
+{
+    if (!o->fast) sleep_until(due_rt);
+    else if (o->max_rate > 0.0) {
+        /* paced fast mode: sleep only when 2 ms ahead (a sleep costs, and wakes late) */
+        uint64_t due = due_rt + (uint64_t)((double)k * 1e9 / o->max_rate);
+        if (due > now_ns() + 2000000u) {
+            flush_tx(can, q);
+            sleep_until(due);
+        }
+    }
+    if (q->n + nout > TX_BATCH) flush_tx(can, q);
+    for (size_t i = 0; i < nout; i++) {
+        if (q->n == TX_BATCH) flush_tx(can, q);
+        tx[q->n] = out[i].f;
+        tx_fd[q->n++] = out[i].fd;
+    }
+    if (!o->fast || q->n >= FAST_FLUSH) flush_tx(can, q);
 }
 
 static vsr_vec3 fvec(vsr_dvec3 v) { return vsr_vec3_make((float)v.x, (float)v.y, (float)v.z); }
@@ -347,14 +385,28 @@ int main(int argc, char **argv)
     signal(SIGPIPE, SIG_IGN);
 
     static vsr_out_frame in[VSR_CAN_CLASSIC_MAX_FRAMES], out[VSR_FAULT_MAX_OUT];
-    uint64_t frames_sent = 0, send_failed = 0, send_retries = 0, truth_sent = 0, truth_failed = 0, clipped = 0;
-    uint64_t samples = 0, send_calls = 0;
-    size_t ntx = 0;
+    uint64_t truth_sent = 0, truth_failed = 0, clipped = 0;
+    uint64_t samples = 0;
+    tx_queue tx_state;
+    memset(&tx_state, 0, sizeof tx_state);
+    vsr_out_frame *pg = NULL;
+    size_t pg_len = 0, pg_cap = 0;
+    uint32_t *pg_cnt = o.pregen ? calloc(n ? n : 1, sizeof *pg_cnt) : NULL;
+    if (o.pregen && (!o.fast || !pg_cnt)) die("%s", "--pregen needs --fast");
     uint64_t t_start = now_ns(), last_status = t_start;
     vsr_scn_sample s, last_s;
     memset(&last_s, 0, sizeof last_s);
     int have_last = 0;
     double worst_ideal_err = 0.0, worst_wire_err = 0.0;
+    /* The library itself, offline: a node fed the frames as encoded (ideal
+     * transport, before faults), and an integrator fed the unquantised input,
+     * configured as the node (node.h: first sample is the start). */
+    static vsr_node off_node;
+    vsr_node_config ncfg = vsr_node_config_default(o.fd ? VSR_IMU_DELTA : VSR_IMU_RATE);
+    ncfg.q0_nb = vsr_quat_make((float)q_first.w, (float)q_first.x, (float)q_first.y, (float)q_first.z);
+    vsr_node_init(&off_node, &ncfg);
+    vsr_att lib_ideal;
+    vsr_att_init_recon(&lib_ideal, ncfg.q0_nb, ncfg.method, ncfg.recon);
     while (!g_stop && vsr_scn_next(scn, &s)) {
         vsr_imu_sample m = vsr_imu_sample_default(o.fd ? VSR_IMU_DELTA : VSR_IMU_RATE);
         unsigned cg, ca, cm = 0;
@@ -386,11 +438,20 @@ int main(int argc, char **argv)
             in[i].essential = !(pf[i].id == ids.classic_base + 3u && !o.fd);
         }
         /* What the node will decode: the reference integrates exactly that, in double. */
-        if (s.k > 0) {
-            vsr_ref_add_wire(&ref_wire, &ids, pf, nf, s.dt);
-            vsr_ref_add_ideal(&ref_ideal, s.gyro_b, s.dtheta_b, s.dt);
+        if (!o.no_reference) {
+            for (size_t i = 0; i < nf; i++) {
+                vsr_node_output no;
+                vsr_node_push_frame(&off_node, &pf[i], s.t_us);
+                while (vsr_node_pop_output(&off_node, &no)) {}
+            }
+            if (s.k > 0) {
+                vsr_ref_add_wire(&ref_wire, &ids, pf, nf, s.dt);
+                vsr_ref_add_ideal(&ref_ideal, s.gyro_b, s.dtheta_b, s.dt);
+                if (o.fd) vsr_att_add_dtheta(&lib_ideal, fvec(s.dtheta_b));
+                else vsr_att_add_rate(&lib_ideal, fvec(s.gyro_b), (float)s.dt);
+            }
         }
-        if (s.has_truth) {
+        if (s.has_truth && !o.no_reference) {
             worst_wire_err = fmax(worst_wire_err, vsr_dq_angle_between(s.q_nb, vsr_ref_get(&ref_wire)));
             worst_ideal_err = fmax(worst_ideal_err, vsr_dq_angle_between(s.q_nb, vsr_ref_get(&ref_ideal)));
         }
@@ -398,20 +459,19 @@ int main(int argc, char **argv)
         size_t nout = vsr_faults_sample(&faults, in, nf, out);
         if (s.k + 1 == n) nout += vsr_faults_flush(&faults, out + nout);
 
-        if (!o.fast) sleep_until(t_start + s.t_us * 1000u);
-        else if (o.max_rate > 0.0) sleep_until(t_start + (uint64_t)((double)samples * 1e9 / o.max_rate));
-        /* Real time: every sample goes out at its instant, in one sendmmsg.
-         * Fast: whole samples batched. A sample's frames are never split
-         * over two calls (a pause between them would look like a bus fault). */
-        if (ntx + nout > TX_BATCH) flush_tx(&can, &ntx, &frames_sent, &send_failed, &send_retries, &send_calls);
-        for (size_t i = 0; i < nout; i++) {
-            if (ntx == TX_BATCH) flush_tx(&can, &ntx, &frames_sent, &send_failed, &send_retries, &send_calls);
-            tx[ntx] = out[i].f;
-            tx_fd[ntx++] = out[i].fd;
-        }
-        if (!o.fast || ntx >= TX_BATCH / 2) flush_tx(&can, &ntx, &frames_sent, &send_failed, &send_retries, &send_calls);
+        if (o.pregen) {
+            if (pg_len + nout > pg_cap) {
+                pg_cap = 2 * (pg_len + nout) + 1024;
+                pg = realloc(pg, pg_cap * sizeof *pg);
+                if (!pg) die("%s", "out of memory (--pregen)");
+            }
+            memcpy(pg + pg_len, out, nout * sizeof *out);
+            pg_len += nout;
+            pg_cnt[s.k] = (uint32_t)nout;
+        } else
+            send_sample(&o, &can, out, nout, samples, o.fast ? t_start : t_start + s.t_us * 1000u, &tx_state);
         samples++;
-        if (tel && s.has_truth) {
+        if (tel && s.has_truth && !o.pregen) {
             double q[4] = { s.q_nb.w, s.q_nb.x, s.q_nb.y, s.q_nb.z }, w[3] = { s.omega_b.x, s.omega_b.y, s.omega_b.z };
             if (vsr_tel_truth(tel, (int64_t)m.time_us, (int32_t)m.seq, q, w) == 0) truth_sent++;
             else truth_failed++;
@@ -420,15 +480,26 @@ int main(int argc, char **argv)
         if (now - last_status > 500000000u) {
             last_status = now;
             const vsr_fault_counts *fc = &faults.n;
-            if (tel) vsr_tel_sim(tel, o.scn_name, s.t, (int64_t)frames_sent, (int64_t)samples,
+            if (tel) vsr_tel_sim(tel, o.scn_name, s.t, (int64_t)tx_state.sent, (int64_t)samples,
                                  (int64_t)(fc->drop_samples + fc->corrupt_frames + fc->dup_frames + fc->reorder_within + fc->reorder_across + fc->burst_frames), 0);
             if (!o.quiet) fprintf(stderr, "\rversor-sim: %s t=%.1f s, %llu samples, %llu frames", o.scn_name, s.t,
-                                  (unsigned long long)samples, (unsigned long long)frames_sent);
+                                  (unsigned long long)samples, (unsigned long long)tx_state.sent);
         }
         last_s = s;
         have_last = 1;
     }
-    flush_tx(&can, &ntx, &frames_sent, &send_failed, &send_retries, &send_calls);
+    if (o.pregen) {
+        t_start = now_ns();
+        size_t at = 0;
+        for (uint64_t k = 0; k < samples && !g_stop; k++) {
+            send_sample(&o, &can, pg + at, pg_cnt[k], k, t_start, &tx_state);
+            at += pg_cnt[k];
+        }
+        free(pg);
+        free(pg_cnt);
+    }
+    flush_tx(&can, &tx_state);
+    uint64_t frames_sent = tx_state.sent, send_failed = tx_state.failed, send_retries = tx_state.retries, send_calls = tx_state.calls;
     double wall = (double)(now_ns() - t_start) * 1e-9;
     const vsr_fault_counts *fc = &faults.n;
     uint64_t injected = fc->drop_samples + fc->corrupt_frames + fc->dup_frames + fc->reorder_within + fc->reorder_across + fc->burst_frames;
@@ -457,11 +528,22 @@ int main(int argc, char **argv)
             printf("truth.q_last=%.17g,%.17g,%.17g,%.17g\n", last_s.q_nb.w, last_s.q_nb.x, last_s.q_nb.y, last_s.q_nb.z);
         if (has_q_first) printf("truth.q_first=%.17g,%.17g,%.17g,%.17g\n", q_first.w, q_first.x, q_first.y, q_first.z);
         vsr_dquat qw = vsr_ref_get(&ref_wire), qi = vsr_ref_get(&ref_ideal);
+        vsr_quat fo = vsr_node_attitude(&off_node), fi = vsr_att_get(&lib_ideal);
+        vsr_dquat qo = vsr_dq(fo.w, fo.x, fo.y, fo.z), ql = vsr_dq(fi.w, fi.x, fi.y, fi.z);
         printf("ref.method=%s\n", vsr_ref_method_name(&ref_wire));
         printf("ref.q_wire_last=%.17g,%.17g,%.17g,%.17g\n", qw.w, qw.x, qw.y, qw.z);
+        printf("ref.q_offline_node_last=%.9g,%.9g,%.9g,%.9g\n", qo.w, qo.x, qo.y, qo.z);
         if (last_s.has_truth) {
-            printf("ref.wire_err_last_rad=%.6g\nref.ideal_err_last_rad=%.6g\n",
-                   vsr_dq_angle_between(last_s.q_nb, qw), vsr_dq_angle_between(last_s.q_nb, qi));
+            /* error rotation vectors e, q_est = q_true Q(e): the node's error is
+             * predicted as the library's on unquantised input plus the
+             * quantisation effect the double reference measures */
+            vsr_dvec3 e_w = vsr_dq_error_vec(last_s.q_nb, qw), e_i = vsr_dq_error_vec(last_s.q_nb, qi);
+            vsr_dvec3 e_l = vsr_dq_error_vec(last_s.q_nb, ql), e_o = vsr_dq_error_vec(last_s.q_nb, qo);
+            printf("ref.wire_err_last_rad=%.6g\nref.ideal_err_last_rad=%.6g\n", vsr_dv_norm(e_w), vsr_dv_norm(e_i));
+            printf("ref.lib_ideal_err_last_rad=%.6g\nref.offline_node_err_last_rad=%.6g\n", vsr_dv_norm(e_l), vsr_dv_norm(e_o));
+            printf("ref.quant_effect_rad=%.6g\n", vsr_dv_norm(vsr_dv_sub(e_w, e_i)));
+            printf("ref.e_wire=%.9g,%.9g,%.9g\nref.e_ideal=%.9g,%.9g,%.9g\nref.e_lib_ideal=%.9g,%.9g,%.9g\n",
+                   e_w.x, e_w.y, e_w.z, e_i.x, e_i.y, e_i.z, e_l.x, e_l.y, e_l.z);
         }
         printf("ref.wire_err_max_rad=%.6g\nref.ideal_err_max_rad=%.6g\n", worst_wire_err, worst_ideal_err);
     }

@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""Judges the end-to-end runs of host_sim/tests/e2e.sh: exact fault-counter
+agreement between simulator and node, accuracy against truth within the
+algorithm's own (double-precision) result for the input given, throughput.
+usage: e2e_check.py OUTDIR   (exit status 1 on any failed check)"""
+import math
+import os
+import sys
+
+out = sys.argv[1]
+failures = []
+lines = []
+
+
+def load(path):
+    d = {}
+    with open(path) as f:
+        for ln in f:
+            ln = ln.strip()
+            if "=" in ln and not ln.startswith("att "):
+                k, v = ln.split("=", 1)
+                d[k] = v
+    return d
+
+
+def num(d, k):
+    return float(d[k])
+
+
+def quat(d, k):
+    return [float(x) for x in d[k].split(",")]
+
+
+def angle(a, b):
+    """Rotation angle of a^-1 b (CONING.md: e = q_true* q_est)."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    ew = aw * bw + ax * bx + ay * by + az * bz
+    ex = aw * bx - ax * bw - ay * bz + az * by
+    ey = aw * by - ay * bw - az * bx + ax * bz
+    ez = aw * bz - az * bw - ax * by + ay * bx
+    return 2.0 * math.atan2(math.sqrt(ex * ex + ey * ey + ez * ez), abs(ew))
+
+
+def check(case, what, ok, detail=""):
+    if not ok:
+        failures.append(f"{case}: {what} {detail}")
+    return ok
+
+
+def case_files(name):
+    s, n = os.path.join(out, name + ".sim"), os.path.join(out, name + ".node")
+    if not (os.path.exists(s) and os.path.exists(n)):
+        failures.append(f"{name}: missing output")
+        return None, None
+    return load(s), load(n)
+
+
+def common(name, s, n):
+    """Transport and accounting identities every run must satisfy."""
+    eq = lambda what, a, b: check(name, what, a == b, f"({a} != {b})")
+    eq("sim exit status", s.get("sim.rc"), "0")
+    eq("node exit status", n.get("node.rc"), "0")
+    eq("send failures", int(s["sim.send_failed"]), 0)
+    eq("kernel drops (SO_RXQ_OVFL)", int(n["node.kernel_drops"]), 0)
+    eq("frames read = frames sent", int(n["node.socket_frames"]), int(s["sim.frames_sent"]))
+    eq("assembler saw every frame", int(n["node.frames_rx"]), int(n["node.socket_frames"]))
+    eq("frames_rx = used + rejected + pending", int(n["node.frames_rx"]),
+       int(n["node.frames_used"]) + int(n["node.frames_rejected"]) + int(n["node.frames_pending"]))
+    eq("nothing left pending", int(n["node.frames_pending"]), 0)
+    # frames the IMU produced = received and used + rejected (minus the injected
+    # extra copies and foreign frames) + lost on purpose (dropped samples)
+    produced = int(s["sim.frames_encoded"])
+    eq("frames sent = received + rejected + lost", produced,
+       int(n["node.frames_used"]) + int(n["node.frames_rejected"]) - int(s["fault.dup_frames"])
+       - int(s["fault.burst_frames"]) + int(s["fault.drop_frames"]))
+    for k in ("node.bad_len", "node.wrong_format", "node.bad_counter", "node.err_frames", "node.rtr_frames",
+              "node.numeric_faults", "node.att_rejected", "node.queue_overruns", "node.output_overruns",
+              "node.read_errors", "node.samples_invalid"):
+        eq(k, int(n[k]), 0)
+
+
+def faults(name, s, n):
+    classic = s["sim.bus"] == "classic"
+    samples = int(s["sim.samples"])
+    lost = int(s["fault.drop_samples"]) + int(s["fault.corrupt_broken"]) + int(s["fault.reorder_across"])
+    eq = lambda what, a, b: check(name, what, a == b, f"(node {a} != injected {b})")
+    eq("bad CRC = corrupted frames", int(n["node.bad_crc"]), int(s["fault.corrupt_frames"]))
+    eq("duplicates = duplicated frames", int(n["node.duplicates"]), int(s["fault.dup_frames"]))
+    eq("unknown id = burst frames", int(n["node.unknown_id"]), int(s["fault.burst_frames"]))
+    eq("samples lost = dropped + broken + overtaken", int(n["node.samples_lost"]), lost)
+    eq("time backwards = FD reorders", int(n["node.time_backwards"]), int(s["fault.reorder_across"]))
+    eq("incomplete samples = broken classic samples", int(n["node.incomplete_samples"]),
+       int(s["fault.corrupt_broken"]) if classic else 0)
+    eq("samples ok = sent - lost", int(n["node.samples_ok"]), samples - lost)
+    eq("records = samples ok", int(n["node.records"]), int(n["node.samples_ok"]))
+    eq("last seq", n.get("node.last_seq"), s.get("truth.last_seq"))
+    injected = int(s["fault.total"])
+    lines.append(f"{name:24s} injected drop={s['fault.drop_samples']} corrupt={s['fault.corrupt_frames']}"
+                 f"(broken {s['fault.corrupt_broken']}) dup={s['fault.dup_frames']} reorder={s['fault.reorder_within']}"
+                 f"/{s['fault.reorder_across']} burst={s['fault.burst_frames']} | node crc={n['node.bad_crc']}"
+                 f" dup={n['node.duplicates']} unknown={n['node.unknown_id']} lost={n['node.samples_lost']}"
+                 f" backwards={n['node.time_backwards']} incomplete={n['node.incomplete_samples']}"
+                 f" | frames {s['sim.frames_sent']} sent = {n['node.frames_used']} used + {n['node.frames_rejected']} rejected")
+    check(name, "some fault was injected", injected > 0)
+
+
+def errvec(q_true, q_est):
+    """Rotation vector e with q_est = q_true Q(e) (body-frame error)."""
+    aw, ax, ay, az = q_true[0], -q_true[1], -q_true[2], -q_true[3]
+    bw, bx, by, bz = q_est
+    ew = aw * bw - ax * bx - ay * by - az * bz
+    ex = aw * bx + ax * bw + ay * bz - az * by
+    ey = aw * by + ay * bw + az * bx - ax * bz
+    ez = aw * bz + az * bw + ax * by - ay * bx
+    if ew < 0:
+        ew, ex, ey, ez = -ew, -ex, -ey, -ez
+    vn = math.sqrt(ex * ex + ey * ey + ez * ez)
+    if vn == 0:
+        return [0.0, 0.0, 0.0]
+    k = 2.0 * math.atan2(vn, ew) / vn
+    return [ex * k, ey * k, ez * k]
+
+
+def norm(v):
+    return math.sqrt(sum(x * x for x in v))
+
+
+def vec(d, k):
+    return [float(x) for x in d[k].split(",")]
+
+
+def accuracy(name, s, n, classic):
+    """The node's error against truth must be what the library makes of this
+    input: (1) the live node equals the library fed the same frames offline;
+    (2) its error vector equals the library's error on unquantised input plus
+    the quantisation effect measured by the double-precision reference of the
+    algorithm (reference.h) on wire vs unquantised input. FD: also within the
+    float implementation bound of the algorithm's own double result."""
+    samples = int(s["sim.samples"])
+    eq = lambda what, a, b: check(name, what, a == b, f"({a} != {b})")
+    eq("every sample received and used", int(n["node.samples_ok"]), samples)
+    eq("records", int(n["node.records"]), samples)
+    eq("no sample lost", int(n["node.samples_lost"]), 0)
+    eq("no frame rejected", int(n["node.frames_rejected"]), 0)
+    eq("last seq", n["node.last_seq"], s["truth.last_seq"])
+    q_true, q_node = quat(s, "truth.q_last"), quat(n, "node.q_last")
+    e_node = errvec(q_true, q_node)
+    err = norm(e_node)
+    off = angle(quat(s, "ref.q_offline_node_last"), q_node)
+    e_w, e_i, e_l = vec(s, "ref.e_wire"), vec(s, "ref.e_ideal"), vec(s, "ref.e_lib_ideal")
+    pred = [l + w - i for l, w, i in zip(e_l, e_w, e_i)]
+    miss = norm([a - b for a, b in zip(e_node, pred)])
+    quant = norm([w - i for w, i in zip(e_w, e_i)])
+    check(name, "live node = library on the same frames offline", off <= 1e-6, f"({off:.3g} rad)")
+    check(name, "error = library's on unquantised input + quantisation effect", miss <= 1e-6,
+          f"(|e_node - prediction| = {miss:.3g} rad)")
+    if not classic:
+        impl = norm([a - b for a, b in zip(e_node, e_w)])
+        check(name, "within 5e-7 rad of the algorithm's double result on this input", impl <= 5e-7, f"({impl:.3g})")
+    lines.append(f"{name:24s} {samples} samples: error vs truth {err:.3g} rad ({math.degrees(err) * 3600:.3g} arcsec);"
+                 f" library on unquantised input {norm(e_l):.3g}; quantisation effect (double ref) {quant:.3g};"
+                 f" prediction missed by {miss:.2g}; live = offline node to {off:.2g}")
+
+
+def throughput(name, s, n):
+    rate_sim, rate_node = num(s, "sim.samples_per_s"), num(n, "node.samples_per_s")
+    lines.append(f"{name:24s} sim {rate_sim:.0f} samples/s, node {rate_node:.0f} samples/s over {n['node.busy_s']} s,"
+                 f" kernel drops {n['node.kernel_drops']}, node CPU {n['node.cpu_us_per_sample']} us/sample"
+                 f" (library {float(n['node.logic_ns_per_sample']) / 1000:.1f} us), latency mean {n['node.latency_mean_us']} us"
+                 f" worst {n['node.latency_worst_us']} us")
+    return rate_sim, rate_node
+
+
+for name, classic in (("acc_classic", True), ("acc_fd", False)):
+    s, n = case_files(name)
+    if s:
+        common(name, s, n)
+        accuracy(name, s, n, classic)
+
+names = sorted(f[:-4] for f in os.listdir(out) if f.startswith("fault_") and f.endswith(".sim"))
+check("faults", "fault cases ran", len(names) >= 12, f"({len(names)})")
+for name in names:
+    s, n = case_files(name)
+    if s:
+        common(name, s, n)
+        faults(name, s, n)
+
+best = 0.0
+for name in ("tp_fd_10k", "tp_fd_10k_lcm1", "tp_fd_max", "tp_classic_max"):
+    s, n = case_files(name)
+    if not s:
+        continue
+    common(name, s, n)
+    check(name, "every sample processed", int(n["node.samples_ok"]) == int(s["sim.samples"]),
+          f"({n['node.samples_ok']} != {s['sim.samples']})")
+    rs, rn = throughput(name, s, n)
+    if name == "tp_fd_10k":
+        # input paced at 10 000/s: the node keeps up when it matches that rate
+        # with a bounded backlog (mean latency well below the run's length)
+        check(name, "input >= 9500 samples/s", rs >= 9500, f"({rs:.0f})")
+        check(name, "node sustained >= 9500 samples/s", rn >= 9500, f"({rn:.0f})")
+        check(name, "node kept up (mean latency < 100 ms)", float(n["node.latency_mean_us"]) < 100000,
+              f"({n['node.latency_mean_us']} us)")
+    if name == "tp_fd_max":
+        best = rn
+        check(name, "node sustained >= 10000 samples/s unpaced", rn >= 10000, f"({rn:.0f})")
+lines.append(f"{'throughput':24s} highest sustained (CAN FD, unpaced input, no kernel drops): {best:.0f} samples/s")
+
+print("\n".join(lines))
+if failures:
+    print(f"e2e: {len(failures)} check(s) FAILED:")
+    print("\n".join("  " + f for f in failures))
+    sys.exit(1)
+print("e2e: all checks passed")
