@@ -46,7 +46,7 @@ $(TEST_HOST_BIN): host_sim/tests/test_host.c tests/vt.c tests/vt.h $(SIM_CORE_OB
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) -Itests -o $@ host_sim/tests/test_host.c tests/vt.c $(SIM_CORE_OBJS) -lm
 
-.PHONY: host test-host test-e2e sim
+.PHONY: host test-host test-e2e
 test-host: $(TEST_HOST_BIN)
 	$(TEST_HOST_BIN)
 
@@ -58,10 +58,3 @@ test-e2e: $(SIM_BIN) $(NODE_BIN) $$(VENV_STAMP)
 	$(PY) host_sim/tests/e2e_check.py $(E2E_DIR)
 
 TEST_TARGETS += test-host
-
-# ---- the main job ----------------------------------------------------------------
-
-SIM_SCN  ?= host_sim/scenarios/default.scn
-SIM_ARGS ?=
-sim: $(SIM_BIN) $(NODE_BIN) $$(VENV_STAMP)
-	host_sim/vcan-run -- host_sim/run-sim.sh $(SIM_SCN) $(BUILD)/sim $(LCM_LOGGER) $(SIM_ARGS)
