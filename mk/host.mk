@@ -57,4 +57,4 @@ test-e2e: $(SIM_BIN) $(NODE_BIN) $$(VENV_STAMP)
 	host_sim/vcan-run -- host_sim/tests/e2e.sh $(E2E_DIR)
 	$(PY) host_sim/tests/e2e_check.py $(E2E_DIR)
 
-TEST_TARGETS += test-host
+TEST_TARGETS += test-host test-e2e
