@@ -89,12 +89,14 @@ static inline int fz_known(int id, int in_domain)
 #ifndef FZ_DUMP
 #define FZ_DUMP() ((void)0)   /* a harness may define it to print its decoded input */
 #endif
-#define FZ_FAIL(...) do { int fz_m_ = fz_survey(__LINE__); if (fz_m_ == 2) break; FZ_DUMP(); \
-                          fprintf(stderr, "\nFUZZ FINDING %s:%d: ", __FILE__, __LINE__); \
+#define FZ_FAIL(...) FZ_FAIL_COND("", __VA_ARGS__)
+#define FZ_FAIL_COND(cond, ...) do { int fz_m_ = fz_survey(__LINE__); if (fz_m_ == 2) break; FZ_DUMP(); \
+                          fprintf(stderr, "\nFUZZ FINDING %s:%d: %s%s\n  ", __FILE__, __LINE__, \
+                                  (cond)[0] ? "check failed: " : "", (cond)); \
                           fprintf(stderr, __VA_ARGS__); fputc('\n', stderr); if (!fz_m_) abort(); } while (0)
-#define FZ_CHECK(cond, ...) do { if (!(cond)) FZ_FAIL("check failed: " #cond "\n  " __VA_ARGS__); } while (0)
+#define FZ_CHECK(cond, ...) do { if (!(cond)) FZ_FAIL_COND(#cond, __VA_ARGS__); } while (0)
 /* FZ_CHECK, except that a failure with `domain` true is counted as known finding F<id>. */
 #define FZ_CHECK_KNOWN(id, domain, cond, ...) \
-    do { if (!(cond) && !fz_known((id), (domain))) FZ_FAIL("check failed: " #cond "\n  " __VA_ARGS__); } while (0)
+    do { if (!(cond) && !fz_known((id), (domain))) FZ_FAIL_COND(#cond, __VA_ARGS__); } while (0)
 
 #endif

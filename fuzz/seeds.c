@@ -17,6 +17,7 @@ typedef struct { unsigned char b[65536]; size_t n; } buf;
 static void put8(buf *o, unsigned v) { if (o->n < sizeof o->b) o->b[o->n++] = (unsigned char)v; }
 static void put16(buf *o, unsigned v) { put8(o, v & 0xFFu); put8(o, (v >> 8) & 0xFFu); }
 static void put32(buf *o, uint32_t v) { put16(o, v & 0xFFFFu); put16(o, v >> 16); }
+static void put64(buf *o, uint64_t v) { put32(o, (uint32_t)v); put32(o, (uint32_t)(v >> 32)); }
 static void putf(buf *o, float f) { uint32_t u; memcpy(&u, &f, 4); put32(o, u); }
 static void putq(buf *o, vsr_quat q) { putf(o, q.w); putf(o, q.x); putf(o, q.y); putf(o, q.z); }
 static void putv(buf *o, vsr_vec3 v) { putf(o, v.x); putf(o, v.y); putf(o, v.z); }
@@ -128,11 +129,98 @@ static void seeds_att(void)
     save("att", "big_steps", &o);
 }
 
+/* ---- frame programs (fuzz/frames.h) for can and node ------------------------- */
+
+/* One coherent sample: op 2, ctl, three int16 gyro values (wire units). */
+static void fp_sample(buf *o, unsigned ctl, int gx, int gy, int gz)
+{
+    put8(o, 2); put8(o, ctl);
+    if (ctl & 0x01u) put8(o, 0);          /* jitter 0 */
+    if (ctl & 0x04u) put8(o, 0);          /* flags */
+    if (ctl & 0x08u) put8(o, 7);          /* valid */
+    put16(o, (unsigned)(int16_t)gx); put16(o, (unsigned)(int16_t)gy); put16(o, (unsigned)(int16_t)gz);
+    if (ctl & 0x20u) put8(o, 5);          /* frame order */
+    if (ctl & 0x40u) put8(o, 1);          /* frame dropped */
+    if (ctl & 0x80u) put8(o, 0x23);       /* foreign id 0x123 between */
+}
+static void fp_stream(buf *o, int n, unsigned ctl)
+{
+    for (int k = 0; k < n; k++) fp_sample(o, ctl, 900 + k, -1200, 300 - k);
+}
+/* Every kind of hostile operation once, between stretches of the stream. */
+static void fp_hostile(buf *o)
+{
+    put8(o, 0x00); put32(o, 0x123u); put8(o, 0); put8(o, 8); for (int i = 0; i < 8; i++) put8(o, (unsigned)i);   /* foreign */
+    fp_stream(o, 3, 0);
+    put8(o, 0x00); put32(o, 0x081u); put8(o, 0); put8(o, 5); for (int i = 0; i < 5; i++) put8(o, 0xAAu);   /* short on an IMU id */
+    put8(o, 0x08); put8(o, 1);                        /* duplicate */
+    put8(o, 0x09); put8(o, 2); put8(o, 7);            /* stale counter, re-sealed */
+    put8(o, 0x0A); put8(o, 0); put8(o, 7);            /* wrong length */
+    put8(o, 0x0B); put8(o, 1); put8(o, 0x13);         /* bit flip: bad CRC */
+    put8(o, 0x0C); put8(o, 0); put8(o, 1);            /* as an error frame */
+    put8(o, 0x0C); put8(o, 0); put8(o, 0);            /* FD flag flipped: other encoding */
+    put8(o, 0x0C); put8(o, 0); put8(o, 2);            /* remote request */
+    put8(o, 0x0C); put8(o, 0); put8(o, 3);            /* extended id */
+    fp_stream(o, 3, 0x20);                            /* reordered */
+    fp_stream(o, 2, 0x40);                            /* incomplete */
+    fp_stream(o, 3, 0x80);                            /* interleaved foreign traffic, burst */
+    put8(o, 0x0F); put8(o, 40);                       /* burst of 40 copies */
+    put8(o, 0x0D); put16(o, 30000);                   /* host clock +30 ms, poll */
+    put8(o, 0x2D); put16(o, 500);                     /* host clock backwards */
+    fp_stream(o, 3, 0);
+    put8(o, 0x2E); put32(o, 3);                       /* 3 samples lost */
+    fp_stream(o, 3, 0);
+    put8(o, 0x0E); put32(o, 250000);                  /* sensor time jump ahead */
+    fp_stream(o, 3, 0);
+    put8(o, 0x1E); put32(o, 40000);                   /* sensor time backwards */
+    fp_stream(o, 8, 0);
+    put8(o, 0x07); put8(o, 0);                        /* raw floats: NaN / Inf */
+    for (int i = 0; i < 9; i++) putf(o, i % 3 == 0 ? bits(0x7FC00000u) : (i % 3 == 1 ? bits(0x7F800000u) : 1e30f));
+    put8(o, 0x01); put32(o, 0x080u); put8(o, 0); put8(o, 8); for (int i = 0; i < 8; i++) put8(o, 0x55u);   /* forged TIME */
+    fp_stream(o, 5, 0);
+}
+
+static void seeds_can(void)
+{
+    for (unsigned kind = 0; kind < 2; kind++) {
+        for (unsigned variant = 0; variant < 3; variant++) {
+            buf o = { .n = 0 };
+            put8(&o, kind); put8(&o, variant == 2 ? 1u : 0u);
+            /* encoder check values: accel, mag, gyro x y z, counter, seq, time */
+            putf(&o, 9.80665f); putf(&o, 48.0f); putf(&o, 0.5f); putf(&o, -36.0f); putf(&o, bits(0x7FC00000u));
+            put8(&o, 14); put32(&o, 65535u); put64(&o, 0xFFFFFFF0ull);
+            if (variant == 0) fp_stream(&o, 120, 0);
+            else { fp_stream(&o, 20, 0); fp_hostile(&o); fp_stream(&o, 40, 0x01); }
+            char name[64];
+            snprintf(name, sizeof name, "%s_%s", kind ? "fd" : "classic", variant == 0 ? "stream" : variant == 1 ? "hostile" : "hostile_wrap");
+            save("can", name, &o);
+        }
+    }
+}
+
+static void seeds_node(void)
+{
+    for (unsigned kind = 0; kind < 2; kind++) {
+        for (unsigned method = 0; method < 5; method++) {
+            buf o = { .n = 0 };
+            put8(&o, kind | (method << 1) | (method == 3 ? 0x20u : 0u)); put8(&o, method & 1u);
+            fp_stream(&o, 30, 0);
+            if (method >= 2) fp_hostile(&o);
+            fp_stream(&o, 30, 0x01);
+            char name[64];
+            snprintf(name, sizeof name, "%s_m%u%s", kind ? "fd" : "classic", method, method >= 2 ? "_hostile" : "");
+            save("node", name, &o);
+        }
+    }
+}
+
 int main(int argc, char **argv)
 {
     g_root = argc > 1 ? argv[1] : "fuzz/corpus";
     mkdir_p(g_root);
     seeds_numeric();
     seeds_att();
+    seeds_can();
+    seeds_node();
     return 0;
 }
