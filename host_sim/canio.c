@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
+#include <linux/can/error.h>
 #include <linux/can/raw.h>
 #include "canio.h"
 
@@ -40,6 +41,9 @@ int vsr_canio_open(vsr_canio *c, const char *iface, int fd_frames, int rx, int r
     } else {
         if (rcvbuf > 0 && setsockopt(c->fd, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) < 0)
             setsockopt(c->fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf); /* capped by rmem_max */
+        /* error frames too: the node counts them (and must survive them) */
+        can_err_mask_t err_mask = CAN_ERR_MASK;
+        setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask);
         int on = 1;
         if (setsockopt(c->fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) < 0 ||
             setsockopt(c->fd, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) < 0) {

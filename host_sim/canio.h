@@ -18,8 +18,8 @@ typedef struct {
 
 /* Opens a raw CAN socket bound to iface. fd_frames: enable CAN FD frames.
  * rx: 0 for a send-only socket (an empty filter: nothing is queued to it);
- * 1 to receive, with SO_RCVBUF (SO_RCVBUFFORCE when allowed) of rcvbuf bytes,
- * SO_RXQ_OVFL and SO_TIMESTAMP. Returns 0, or -1 with a message in err. */
+ * 1 to receive (error frames included), with SO_RCVBUF (SO_RCVBUFFORCE when
+ * allowed) of rcvbuf bytes, SO_RXQ_OVFL and SO_TIMESTAMP. Returns 0, or -1 with a message in err. */
 int vsr_canio_open(vsr_canio *c, const char *iface, int fd_frames, int rx, int rcvbuf, char *err, size_t errlen);
 void vsr_canio_close(vsr_canio *c);
 

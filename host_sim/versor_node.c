@@ -88,7 +88,7 @@ static void fill_health(const vsr_node *node, const node_stats *st, vsr_tel_heal
     r->mean_latency_us = st->lat_n ? (int64_t)(st->lat_sum_us / st->lat_n) : 0;
 }
 
-enum { BATCH = 64 };
+enum { BATCH = 256 };
 
 typedef struct {
     vsr_node *node;

@@ -385,7 +385,7 @@ int main(int argc, char **argv)
     signal(SIGPIPE, SIG_IGN);
 
     static vsr_out_frame in[VSR_CAN_CLASSIC_MAX_FRAMES], out[VSR_FAULT_MAX_OUT];
-    uint64_t truth_sent = 0, truth_failed = 0, clipped = 0;
+    uint64_t truth_sent = 0, truth_failed = 0, clipped = 0, no_truth = 0;
     uint64_t samples = 0;
     tx_queue tx_state;
     memset(&tx_state, 0, sizeof tx_state);
@@ -471,6 +471,7 @@ int main(int argc, char **argv)
         } else
             send_sample(&o, &can, out, nout, samples, o.fast ? t_start : t_start + s.t_us * 1000u, &tx_state);
         samples++;
+        if (!s.has_truth) no_truth++;
         if (tel && s.has_truth && !o.pregen) {
             double q[4] = { s.q_nb.w, s.q_nb.x, s.q_nb.y, s.q_nb.z }, w[3] = { s.omega_b.x, s.omega_b.y, s.omega_b.z };
             if (vsr_tel_truth(tel, (int64_t)m.time_us, (int32_t)m.seq, q, w) == 0) truth_sent++;
@@ -510,8 +511,8 @@ int main(int argc, char **argv)
     printf("sim.samples=%llu\nsim.frames_encoded=%llu\nsim.frames_sent=%llu\nsim.send_failed=%llu\nsim.send_retries=%llu\nsim.send_syscalls=%llu\n",
            (unsigned long long)samples, (unsigned long long)fc->frames_in, (unsigned long long)frames_sent,
            (unsigned long long)send_failed, (unsigned long long)send_retries, (unsigned long long)send_calls);
-    printf("sim.samples_clipped=%llu\nsim.truth_published=%llu\nsim.truth_publish_failed=%llu\n",
-           (unsigned long long)clipped, (unsigned long long)truth_sent, (unsigned long long)truth_failed);
+    printf("sim.samples_clipped=%llu\nsim.samples_without_truth=%llu\nsim.truth_published=%llu\nsim.truth_publish_failed=%llu\n",
+           (unsigned long long)clipped, (unsigned long long)no_truth, (unsigned long long)truth_sent, (unsigned long long)truth_failed);
     printf("sim.wall_s=%.3f\nsim.samples_per_s=%.0f\nsim.frames_per_s=%.0f\nsim.interrupted=%d\n", wall,
            wall > 0 ? (double)samples / wall : 0.0, wall > 0 ? (double)frames_sent / wall : 0.0, (int)g_stop);
     printf("fault.drop_samples=%llu\nfault.drop_frames=%llu\nfault.corrupt_frames=%llu\nfault.corrupt_broken=%llu\n"
