@@ -42,9 +42,9 @@ host: $(SIM_BIN) $(NODE_BIN)
 
 TEST_HOST_BIN := $(HOST_BUILD)/test_host
 
-$(TEST_HOST_BIN): host_sim/tests/test_host.c tests/vt.c tests/vt.h $(SIM_CORE_OBJS)
+$(TEST_HOST_BIN): host_sim/tests/test_host.c tests/vt.c tests/vt.h $(SIM_CORE_OBJS) $(REF_OBJ) $(LIB)
 	@mkdir -p $(@D)
-	$(HOST_CC) $(HOST_CFLAGS) -Itests -o $@ host_sim/tests/test_host.c tests/vt.c $(SIM_CORE_OBJS) -lm
+	$(HOST_CC) $(HOST_CFLAGS) -Itests -o $@ host_sim/tests/test_host.c tests/vt.c $(SIM_CORE_OBJS) $(REF_OBJ) $(LIB) -lm
 
 .PHONY: host test-host test-e2e
 test-host: $(TEST_HOST_BIN)

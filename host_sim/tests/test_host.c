@@ -9,6 +9,7 @@
 #include "faults.h"
 #include "imu_model.h"
 #include "rng.h"
+#include "reference.h"
 #include "scenario.h"
 
 static const char *broad_csv = "/work/shared/data/broad/01_undisturbed_slow_rotation_A.csv";
@@ -490,6 +491,39 @@ static void check_faults(void)
     vsr_faults_free(&b);
 }
 
+/* ---- double reference of the node's algorithm ----------------------------- */
+
+/* CONING2 on exact increments drifts at the theory's alpha^2 Omega (Omega h)^4 / 60
+ * (CONING.md: 4.97e-9 rad/s at 1 deg, 10.0123 Hz, 1 kHz); on rate samples with
+ * the cubic reconstruction it stays near 1e-8 rad/s. */
+static void check_reference(void)
+{
+    for (int fd = 0; fd <= 1; fd++) {
+        vsr_scn_config c;
+        vsr_scn_config_default(&c);
+        c.duration_s = 20.0;
+        char err[256];
+        vsr_scn *s = vsr_scn_open(&c, err, sizeof err);
+        if (!VT_CHECK(s != NULL)) return;
+        vsr_dquat q;
+        vsr_scn_q_first(s, &q);
+        vsr_ref r;
+        vsr_ref_init(&r, q, fd);
+        vsr_scn_sample o, last = { 0 };
+        while (vsr_scn_next(s, &o)) {
+            if (o.k > 0) vsr_ref_add_ideal(&r, o.omega_b, o.dtheta_b, o.dt);
+            last = o;
+        }
+        double e = vsr_dq_angle_between(last.q_nb, vsr_ref_get(&r));
+        double a = c.cone_half_angle, om = 2.0 * M_PI * c.cone_freq_hz, h = 1e-3;
+        double theory = a * a * om * pow(om * h, 4) / 60.0 * last.t;
+        printf("  reference %s: error %.3g rad after %.0f s (coning2 theory %.3g)\n", fd ? "fd" : "rate", e, last.t, theory);
+        if (fd) VT_NEAR(e, theory, 0.3 * theory);
+        else VT_LE(e, 5e-7);
+        vsr_scn_close(s);
+    }
+}
+
 int main(void)
 {
     vt_suite = "scenario";
@@ -506,6 +540,8 @@ int main(void)
     check_imu();
     vt_suite = "faults";
     check_faults();
+    vt_suite = "reference";
+    check_reference();
     printf("%lu passed, %lu failed\n", vt_passed, vt_failed);
     return vt_failed ? 1 : 0;
 }
