@@ -28,6 +28,7 @@ static const char usage[] =
 "  --recon R          cubic | trapezoid (classic rate input)       [cubic]\n"
 "  --lcm URL          LCM URL (default $LCM_DEFAULT_URL or LCM's); --no-lcm: none\n"
 "  --publish-every N  publish VERSOR_ATTITUDE/IMU for every N-th sample only      [1]\n"
+    "  --imu-every N      of those, publish the VERSOR_IMU echo for every N-th only  [1]\n"
 "  --print N          print every N-th attitude record on stdout (0: none) [0; 1000 without LCM]\n"
 "  --timeout-us US    assembler: partial sample given up after US of host time [library: 10000]\n"
 "  --stale-us US      no sample for US of host time = stale input      [library: 50000]\n"
@@ -94,7 +95,7 @@ typedef struct {
     vsr_node *node;
     vsr_canio *can;
     vsr_tel *tel;
-    int print_every, publish_every;
+    int print_every, publish_every, imu_every;
     node_stats st;
     struct canfd_frame frames[BATCH];
     char ctrl[BATCH][CMSG_SPACE(sizeof(struct timeval)) + CMSG_SPACE(sizeof(uint32_t)) + 64];
@@ -137,6 +138,9 @@ static void output_record(node_ctx *x)
     float w[3] = { out.rate_b.x, out.rate_b.y, out.rate_b.z };
     if (x->tel && (x->publish_every <= 1 || st->records % (uint64_t)x->publish_every == 0)) {
         if (vsr_tel_attitude(x->tel, (int64_t)out.sample_time_us, (int32_t)out.seq, q, w, (int8_t)out.status) != 0) st->att_pub_fail++;
+    }
+    if (x->tel && (x->publish_every <= 1 || st->records % (uint64_t)x->publish_every == 0) &&
+        (x->imu_every <= 1 || st->records % ((uint64_t)x->imu_every * (uint64_t)(x->publish_every > 1 ? x->publish_every : 1)) == 0)) {
         const vsr_imu_sample *sm = &out.sample;
         float g[3], acc[3], mg[3] = { out.mag_b.x, out.mag_b.y, out.mag_b.z };
         if (sm->kind == VSR_IMU_DELTA) {
@@ -216,7 +220,7 @@ static int parse_q(const char *s, vsr_quat *q)
 int main(int argc, char **argv)
 {
     const char *iface = NULL, *lcm_url = NULL, *ready_file = NULL;
-    int fd_bus = 0, no_lcm = 0, quiet = 0, print_every = -1, publish_every = 1, rcvbuf = 16 << 20;
+    int fd_bus = 0, no_lcm = 0, quiet = 0, print_every = -1, publish_every = 1, imu_every = 1, rcvbuf = 16 << 20;
     double health_hz = 2.0;
     vsr_quat q0 = vsr_quat_identity();
     vsr_att_method method = VSR_ATT_CONING2;
@@ -248,6 +252,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--no-lcm")) no_lcm = 1;
         else if (!strcmp(a, "--print")) { NEED(); print_every = atoi(v); }
         else if (!strcmp(a, "--publish-every")) { NEED(); publish_every = atoi(v); }
+        else if (!strcmp(a, "--imu-every")) { NEED(); imu_every = atoi(v); }
         else if (!strcmp(a, "--timeout-us")) { NEED(); timeout_us = atol(v); }
         else if (!strcmp(a, "--stale-us")) { NEED(); stale_us = atol(v); }
         else if (!strcmp(a, "--rcvbuf")) { NEED(); rcvbuf = atoi(v); }
@@ -297,6 +302,7 @@ int main(int argc, char **argv)
     ctx.tel = tel;
     ctx.print_every = print_every;
     ctx.publish_every = publish_every;
+    ctx.imu_every = imu_every;
     node_stats *stp = &ctx.st;
     uint64_t health_period_ns = health_hz > 0 ? (uint64_t)(1e9 / health_hz) : 0, last_health = mono_ns();
     struct rusage ru0;

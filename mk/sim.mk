@@ -1,12 +1,13 @@
 # The main job: simulator -> vcan0 -> firmware node -> LCM, recorded, exported,
 # plotted and summarised (host_sim/run-sim, inside host_sim/vcan-run).
-#   make sim [SCENARIO=mixed] [DURATION=30] [SIM_ARGS="--fd ..."]
+#   make sim [SCENARIO=default|coning|tumble|constant|static|mixed|replay|FILE] [DURATION=30] [SIM_ARGS="--fd ..."]
 #   make test-sim   a short --fast variant whose log is checked (tools/sim-summary --check)
 
-SCENARIO ?= mixed
+SCENARIO ?= default
 DURATION ?= 30
 SIM_ARGS ?=
-SIM_DEPS := host tools
+RECORD_BIN := $(BUILD)/host/versor-record
+SIM_DEPS := host tools $(RECORD_BIN)
 
 .PHONY: sim test-sim
 sim: $(SIM_DEPS)
@@ -15,7 +16,12 @@ sim: $(SIM_DEPS)
 # Throttled so that the emulated VM keeps every LCM message even on a loaded
 # machine; the full-rate checks are the end-to-end tests (test-e2e).
 test-sim: $(SIM_DEPS)
-	host_sim/run-sim --scenario mixed --duration 2 --fast --check --out $(BUILD)/sim-test -- --max-rate 200
-	host_sim/run-sim --scenario coning --duration 2 --fast --fd --check --max-error-deg 0.01 --out $(BUILD)/sim-test-fd -- --imu ideal --max-rate 200
+	host_sim/run-sim --scenario mixed --duration 2 --fast --check --out $(BUILD)/sim-test
+	host_sim/run-sim --scenario coning --duration 2 --fast --fd --check --max-error-deg 0.01 --out $(BUILD)/sim-test-fd -- --imu ideal
 
 TEST_TARGETS += test-sim
+
+# The recorder make sim uses (lcm-logger with an unbounded subscription queue).
+$(RECORD_BIN): host_sim/versor_record.c $(VENV)/.stamp
+	@mkdir -p $(@D)
+	$(HOST_CC) -std=gnu11 -Wall -Wextra -Werror -O2 $(LCM_CFLAGS) -o $@ $< $(LCM_LIBS)
