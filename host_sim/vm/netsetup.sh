@@ -9,7 +9,7 @@ export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
   echo "link set lo up"
   echo "link set lo multicast on"
   echo "route add 224.0.0.0/4 dev lo"
-  for i in ${VCAN_RUN_IFACES:-vcan0 vcan1}; do
+  for i in ${VCAN_RUN_IFACES-vcan0 vcan1}; do
     echo "link add dev $i type vcan"
     echo "link set $i mtu 72"
     echo "link set $i up"
