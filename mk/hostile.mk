@@ -22,7 +22,7 @@ test-hostile: $(SIM_BIN) $(NODE_BIN) $(HOSTILE_BIN) $$(VENV_STAMP)
 VALGRIND     := valgrind --tool=memcheck --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --track-origins=yes -q
 VALGRIND_DIR := $(BUILD)/valgrind
 
-test-valgrind: $(SOAK_BIN) $(SIM_BIN) $(NODE_BIN) $(HOSTILE_BIN)
+test-valgrind: $$(SOAK_BIN) $(SIM_BIN) $(NODE_BIN) $(HOSTILE_BIN)
 	@$(APT) valgrind
 	@mkdir -p $(VALGRIND_DIR)
 	$(VALGRIND) $(SOAK_BIN) 2e4 classic coning > $(VALGRIND_DIR)/soak-classic.txt && cat $(VALGRIND_DIR)/soak-classic.txt
