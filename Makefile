@@ -44,12 +44,17 @@ $(BUILD)/obj:
 
 # Runs every registered test target, the fast library checks first; the
 # first failure stops it.
-TEST_FIRST  := test-unit test-unit-san test-refs test-target test-cross
+TEST_FIRST  := test-unit test-unit-san test-refs test-readme test-target test-cross test-cmake \
+               test-install test-dbc test-host test-tools test-vcan test-e2e test-sim \
+               test-hostile test-valgrind test-fuzz test-soak
 TEST_ORDER   = $(foreach t,$(TEST_FIRST),$(filter $(t),$(TEST_TARGETS))) $(filter-out $(TEST_FIRST),$(TEST_TARGETS))
 test:
-	@set -e; for t in $(TEST_ORDER); do \
-	  echo "==> make $$t"; $(MAKE) --no-print-directory $$t; done; \
-	echo "==> make test: all $(words $(TEST_TARGETS)) test targets passed"
+	@n=0; for t in $(TEST_ORDER); do \
+	  echo "==> make $$t"; \
+	  if ! $(MAKE) --no-print-directory $$t; then \
+	    echo "==> make test: $$t failed"; echo "targets: $$n passed, 1 failed"; exit 1; fi; \
+	  n=$$((n + 1)); done; \
+	echo "==> make test: every test target passed"; echo "targets: $$n passed, 0 failed"
 
 help:
 	@echo "make            build $(LIB)"
