@@ -73,13 +73,6 @@ static double dq_norm_safe(dq q)
     return m * dq_norm(dq_scale(q, 1.0 / m));
 }
 
-static double dv_norm_safe(dv v)
-{
-    double m = fmax(fmax(fabs(v.x), fabs(v.y)), fabs(v.z));
-    if (!(m > 0.0)) return 0.0;
-    dv s = { v.x / m, v.y / m, v.z / m };
-    return m * dv_norm(s);
-}
 
 static int q_finite(vsr_quat q) { return isfinite(q.w) && isfinite(q.x) && isfinite(q.y) && isfinite(q.z); }
 static int v_finite(vsr_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
@@ -222,18 +215,16 @@ static void check_parallel(vsr_quat p, vsr_quat q, float tol)
     }
     if (!(tol >= 0.0f && tol <= 1.0f)) return;
     dv a = dv_of(pv), b = dv_of(qv);
-    double npv = dv_norm_safe(a), nqv = dv_norm_safe(b);
-    int f2 = npv > (double)FLT_MAX || nqv > (double)FLT_MAX || npv < 0x1p-126 || nqv < 0x1p-126;
     double na = fmax(fmax(fabs(a.x), fabs(a.y)), fabs(a.z)), nb = fmax(fmax(fabs(b.x), fabs(b.y)), fabs(b.z));
     a.x /= na; a.y /= na; a.z /= na; b.x /= nb; b.y /= nb; b.z /= nb;
     double la = dv_norm(a), lb = dv_norm(b);
     dv cr = { (a.y * b.z - a.z * b.y) / (la * lb), (a.z * b.x - a.x * b.z) / (la * lb), (a.x * b.y - a.y * b.x) / (la * lb) };
     double sn = dv_norm(cr), cs = fabs(a.x * b.x + a.y * b.y + a.z * b.z) / (la * lb);
     /* Decided only away from the threshold (the float computation rounds). */
-    if (sn < (double)tol - 1e-5) CHECK_K(2, f2, par, "parallel: |sin| %g < tol %g but false" QF QF, sn, (double)tol, QA(p), QA(q));
-    if (sn > (double)tol + 1e-5) CHECK_K(2, f2, !par, "parallel: |sin| %g > tol %g but true" QF QF, sn, (double)tol, QA(p), QA(q));
-    if (cs < (double)tol - 1e-5) CHECK_K(2, f2, perp, "perpendicular: |cos| %g < tol %g but false" QF QF, cs, (double)tol, QA(p), QA(q));
-    if (cs > (double)tol + 1e-5) CHECK_K(2, f2, !perp, "perpendicular: |cos| %g > tol %g but true" QF QF, cs, (double)tol, QA(p), QA(q));
+    if (sn < (double)tol - 1e-5) CHECK(par, "parallel: |sin| %g < tol %g but false" QF QF, sn, (double)tol, QA(p), QA(q));
+    if (sn > (double)tol + 1e-5) CHECK(!par, "parallel: |sin| %g > tol %g but true" QF QF, sn, (double)tol, QA(p), QA(q));
+    if (cs < (double)tol - 1e-5) CHECK(perp, "perpendicular: |cos| %g < tol %g but false" QF QF, cs, (double)tol, QA(p), QA(q));
+    if (cs > (double)tol + 1e-5) CHECK(!perp, "perpendicular: |cos| %g > tol %g but true" QF QF, cs, (double)tol, QA(p), QA(q));
 }
 
 static void check_angle(vsr_quat u, vsr_quat a, vsr_quat b)
@@ -323,9 +314,8 @@ static void check_rotvec(vsr_vec3 a, vsr_quat q)
     if (!v_finite(a)) {
         CHECK(q_is_identity(r), "from_rotvec" VF " = " QF ", documented identity", VA(a), QA(r));
     } else {
-        int f4 = dv_norm_safe(dv_of(a)) > (double)FLT_MAX;
-        CHECK_K(4, f4, q_finite(r), "from_rotvec" VF " = " QF ": NaN/Inf for finite input", VA(a), QA(r));
-        CHECK_K(4, f4, q_unit_err(r) <= 4.0 * EPS, "from_rotvec" VF " = " QF " not unit", VA(a), QA(r));
+        CHECK(q_finite(r), "from_rotvec" VF " = " QF ": NaN/Inf for finite input", VA(a), QA(r));
+        CHECK(q_unit_err(r) <= 4.0 * EPS, "from_rotvec" VF " = " QF " not unit", VA(a), QA(r));
         double n = dv_norm(dv_of(a));
         if (n <= PI) CHECK(r.w >= 0.0f, "from_rotvec" VF " w < 0 with |a| <= pi", VA(a));
         if (n < 100.0) {
@@ -363,15 +353,13 @@ static void check_axis_angle(vsr_vec3 axis, float angle)
         CHECK(q_is_identity(r), "from_axis_angle" VF " %a = " QF ", documented identity", VA(axis), (double)angle, QA(r));
         return;
     }
-    double an = dv_norm_safe(dv_of(axis));
-    int f5 = an > (double)FLT_MAX || an < 0x1p-126;
-    CHECK_K(5, f5, q_finite(r) && q_unit_err(r) <= 4.0 * EPS, "from_axis_angle" VF " %a = " QF " not unit", VA(axis), (double)angle, QA(r));
+    CHECK(q_finite(r) && q_unit_err(r) <= 4.0 * EPS, "from_axis_angle" VF " %a = " QF " not unit", VA(axis), (double)angle, QA(r));
     if (fabs((double)angle) < 100.0) {
         double m = fmax(fmax(fabs((double)axis.x), fabs((double)axis.y)), fabs((double)axis.z));
         dv e = { axis.x / m, axis.y / m, axis.z / m };
         double n = dv_norm(e), h = 0.5 * (double)angle, f = sin(h) / n;
         dq ref = { cos(h), f * e.x, f * e.y, f * e.z };
-        CHECK_K(5, f5, dq_maxdiff(dq_of(r), ref) <= 8.0 * EPS, "from_axis_angle" VF " %a = " QF, VA(axis), (double)angle, QA(r));
+        CHECK(dq_maxdiff(dq_of(r), ref) <= 8.0 * EPS, "from_axis_angle" VF " %a = " QF, VA(axis), (double)angle, QA(r));
     }
 }
 
@@ -417,7 +405,7 @@ static void check_euler(vsr_euler e, vsr_quat q)
     } else {
         /* Not documented in rotation.h; ARCHITECTURE.md: non-finite input
          * never produces NaN silently. */
-        CHECK_K(3, 1, q_finite(r), "from_euler(%a, %a, %a) = " QF ": NaN out of non-finite input (undocumented)",
+        CHECK(q_finite(r), "from_euler(%a, %a, %a) = " QF ": NaN out of non-finite input (undocumented)",
               (double)e.roll, (double)e.pitch, (double)e.yaw, QA(r));
     }
     vsr_euler o = vsr_quat_to_euler(q);
@@ -481,10 +469,7 @@ static void check_slerp(vsr_quat a, vsr_quat b, float t)
         }
     }
     vsr_quat n = vsr_quat_nlerp(a, b, t);
-    vsr_quat bb = vsr_quat_dot(a, b) < 0.0f ? vsr_quat_scale(b, -1.0f) : b;
-    vsr_quat lin = vsr_quat_add(vsr_quat_scale(a, 1.0f - t), vsr_quat_scale(bb, t));
-    double ln = q_finite(lin) ? dq_norm_safe(dq_of(lin)) : 1.0;
-    CHECK_K(1, ln < 0x1p-126 && ln > 0.0, q_finite(n) && q_unit_err(n) <= 4.0 * EPS, "nlerp" QF QF " %a = " QF ", documented unit", QA(a), QA(b), (double)t, QA(n));
+    CHECK(q_finite(n) && q_unit_err(n) <= 4.0 * EPS, "nlerp" QF QF " %a = " QF ", documented unit", QA(a), QA(b), (double)t, QA(n));
 }
 
 static void check_interp_seed(vsr_quat a, vsr_quat b, float phi)
@@ -495,15 +480,14 @@ static void check_interp_seed(vsr_quat a, vsr_quat b, float phi)
     if (!isfinite(phi)) return;
     vsr_quat u21f = vsr_quat_mul(vsr_quat_conj(u10), u20);
     if (u21f.x == 0.0f && u21f.y == 0.0f && u21f.z == 0.0f) return;   /* U20 = +-U10: no arc direction */
-    int f6 = dv_norm_safe(dv_of(vsr_quat_ve(u21f))) < 0x1p-126;
-    CHECK_K(6, f6, q_finite(r) && q_unit_err(r) <= 8.0 * EPS, "interp_seed" QF QF " %a = " QF " not unit", QA(u10), QA(u20), (double)phi, QA(r));
+    CHECK(q_finite(r) && q_unit_err(r) <= 8.0 * EPS, "interp_seed" QF QF " %a = " QF " not unit", QA(u10), QA(u20), (double)phi, QA(r));
     /* At quaternion angle clamp(phi, 0, phi21) from U10 along the arc. */
     dq u21 = dq_mul(dq_conj(dq_of(u10)), dq_of(u20));
     double phi21 = atan2(sqrt(u21.x * u21.x + u21.y * u21.y + u21.z * u21.z), u21.w);
     double want = fmin(fmax((double)phi, 0.0), phi21);
     dq rel = dq_mul(dq_conj(dq_of(u10)), dq_of(r));
     double got = atan2(sqrt(rel.x * rel.x + rel.y * rel.y + rel.z * rel.z), rel.w);
-    if (phi21 > 1e-3) CHECK_K(6, f6, fabs(got - want) <= 64.0 * EPS, "interp_seed" QF QF " %a: at %g, want %g", QA(u10), QA(u20), (double)phi, got, want);
+    if (phi21 > 1e-3) CHECK(fabs(got - want) <= 64.0 * EPS, "interp_seed" QF QF " %a: at %g, want %g", QA(u10), QA(u20), (double)phi, got, want);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

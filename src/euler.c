@@ -7,6 +7,7 @@
 
 vsr_quat vsr_quat_from_euler(vsr_euler e)
 {
+    if (!isfinite(e.roll) || !isfinite(e.pitch) || !isfinite(e.yaw)) return vsr_quat_identity();
     float cr = cosf(0.5f * e.roll), sr = sinf(0.5f * e.roll);
     float cp = cosf(0.5f * e.pitch), sp = sinf(0.5f * e.pitch);
     float cy = cosf(0.5f * e.yaw), sy = sinf(0.5f * e.yaw);

@@ -32,9 +32,8 @@ vsr_quat vsr_quat_nlerp(vsr_quat a, vsr_quat b, float t)
 {
     if (vsr_quat_dot(a, b) < 0.0f) b = vsr_quat_scale(b, -1.0f);
     vsr_quat q = vsr_quat_add(vsr_quat_scale(a, 1.0f - t), vsr_quat_scale(b, t));
-    float n = vsr_quat_norm(q);
-    if (!(n > 0.0f) || !isfinite(n)) return vsr_quat_normalize(a);
-    return vsr_quat_scale(q, 1.0f / n);
+    if (!vsr_quat_is_finite(q) || !(vsr_quat_norm(q) > 0.0f)) return vsr_quat_normalize(a);
+    return vsr_quat_normalize(q);   /* rescales subnormal or huge sums exactly */
 }
 
 vsr_quat vsr_quat_interp_seed(vsr_quat u10, vsr_quat u20, float phi)
@@ -48,6 +47,6 @@ vsr_quat vsr_quat_interp_seed(vsr_quat u10, vsr_quat u20, float phi)
     float phi21 = atan2f(nv, u21.w);
     if (phi > phi21) phi = phi21;
     if (phi < 0.0f) phi = 0.0f;
-    float f = sinf(phi) / nv;                               /* u21_hat sin(phi) */
-    return vsr_quat_mul(u10, vsr_quat_make(cosf(phi), f * v.x, f * v.y, f * v.z));
+    vsr_vec3 u = vsr_vec3_scale(vsr_vec3_normalize(v), sinf(phi));   /* u21_hat sin(phi) */
+    return vsr_quat_mul(u10, vsr_quat_make(cosf(phi), u.x, u.y, u.z));
 }

@@ -77,20 +77,22 @@ vsr_quat vsr_quat_inv_scaled(float w, float x, float y, float z)
 bool vsr_quat_parallel(vsr_quat p, vsr_quat q, float tol)
 {
     vsr_vec3 pv = vsr_quat_ve(p), qv = vsr_quat_ve(q);
-    float np = vsr_vec3_norm(pv), nq = vsr_vec3_norm(qv);
-    if (!(np > 0.0f) || !(nq > 0.0f)) return vsr_vec3_is_finite(pv) && vsr_vec3_is_finite(qv);
+    if (!vsr_vec3_is_finite(pv) || !vsr_vec3_is_finite(qv)) return false;
+    vsr_vec3 pu = vsr_vec3_normalize(pv), qu = vsr_vec3_normalize(qv);
+    if (!(vsr_vec3_dot(pu, pu) > 0.0f) || !(vsr_vec3_dot(qu, qu) > 0.0f)) return true;   /* zero vector part */
     /* (S - conj S)/2 = p_v x q_v for S = p_v q_v (seed 3.2.3); compare unit vectors. */
-    vsr_vec3 c = vsr_vec3_cross(vsr_vec3_scale(pv, 1.0f / np), vsr_vec3_scale(qv, 1.0f / nq));
+    vsr_vec3 c = vsr_vec3_cross(pu, qu);
     return vsr_vec3_norm(c) <= tol;
 }
 
 bool vsr_quat_perpendicular(vsr_quat p, vsr_quat q, float tol)
 {
     vsr_vec3 pv = vsr_quat_ve(p), qv = vsr_quat_ve(q);
-    float np = vsr_vec3_norm(pv), nq = vsr_vec3_norm(qv);
-    if (!(np > 0.0f) || !(nq > 0.0f)) return vsr_vec3_is_finite(pv) && vsr_vec3_is_finite(qv);
-    /* (S + conj S)/2 = -p_v . q_v (seed 3.2.3). */
-    float d = vsr_vec3_dot(vsr_vec3_scale(pv, 1.0f / np), vsr_vec3_scale(qv, 1.0f / nq));
+    if (!vsr_vec3_is_finite(pv) || !vsr_vec3_is_finite(qv)) return false;
+    vsr_vec3 pu = vsr_vec3_normalize(pv), qu = vsr_vec3_normalize(qv);
+    if (!(vsr_vec3_dot(pu, pu) > 0.0f) || !(vsr_vec3_dot(qu, qu) > 0.0f)) return true;   /* zero vector part */
+    /* (S + conj S)/2 = -p_v . q_v (seed 3.2.3), on unit vectors. */
+    float d = vsr_vec3_dot(pu, qu);
     return fabsf(d) <= tol;
 }
 

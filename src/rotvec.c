@@ -7,8 +7,8 @@
 
 vsr_quat vsr_quat_from_rotvec(vsr_vec3 a)
 {
-    if (!vsr_vec3_is_finite(a)) return vsr_quat_identity();
     float n = vsr_vec3_norm(a);
+    if (!vsr_vec3_is_finite(a) || !isfinite(n)) return vsr_quat_identity();   /* |a| > FLT_MAX too */
     float c, f;                         /* q = (c, f a): c = cos(n/2), f = sin(n/2)/n */
     if (n < ROTVEC_SERIES_MAX) {
         float n2 = n * n;
@@ -43,9 +43,9 @@ vsr_vec3 vsr_quat_to_rotvec(vsr_quat u)
 
 vsr_quat vsr_quat_from_axis_angle(vsr_vec3 axis, float angle)
 {
-    float n = vsr_vec3_norm(axis);
-    if (!vsr_vec3_is_finite(axis) || !isfinite(angle) || !(n > 0.0f)) return vsr_quat_identity();
+    vsr_vec3 u = vsr_vec3_normalize(axis);   /* any length, subnormal to FLT_MAX */
+    if (!isfinite(angle) || !(vsr_vec3_dot(u, u) > 0.0f)) return vsr_quat_identity();
     float h = 0.5f * angle;
-    float f = sinf(h) / n;
-    return vsr_quat_make(cosf(h), f * axis.x, f * axis.y, f * axis.z);
+    u = vsr_vec3_scale(u, sinf(h));
+    return vsr_quat_make(cosf(h), u.x, u.y, u.z);
 }

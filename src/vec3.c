@@ -10,6 +10,18 @@ extern inline vsr_vec3 vsr_vec3_cross(vsr_vec3 a, vsr_vec3 b);
 extern inline float    vsr_vec3_norm(vsr_vec3 v);
 extern inline bool     vsr_vec3_is_finite(vsr_vec3 v);
 
+vsr_vec3 vsr_vec3_normalize(vsr_vec3 v)
+{
+    float m = fabsf(v.x);
+    if (fabsf(v.y) > m) m = fabsf(v.y);
+    if (fabsf(v.z) > m) m = fabsf(v.z);
+    if (!vsr_vec3_is_finite(v) || !(m > 0.0f)) return vsr_vec3_make(0.0f, 0.0f, 0.0f);
+    int e;
+    (void)frexpf(m, &e);
+    vsr_vec3 s = vsr_vec3_make(ldexpf(v.x, -e), ldexpf(v.y, -e), ldexpf(v.z, -e));
+    return vsr_vec3_scale(s, 1.0f / sqrtf(vsr_vec3_dot(s, s)));
+}
+
 float vsr_vec3_norm_scaled(float x, float y, float z)
 {
     vsr_vec3 v = vsr_vec3_make(x, y, z);

@@ -86,6 +86,9 @@ static void test_nlerp(void)
     vsr_quat a = vsr_quat_normalize(vsr_quat_make(1, 2, 3, 4));
     VT_CHECK(rq_dist_sign(vsr_quat_nlerp(a, vsr_quat_scale(a, -1), 0.5f), rq_of(a)) < 2 * EPS);
     VT_CHECK(rq_dist_sign(vsr_quat_nlerp(a, vsr_quat_make(0, 0, 0, 0), 1.0f), rq_of(a)) < 2 * EPS);   /* degenerate -> a */
+    /* a subnormal combination is still normalised (F1) */
+    vsr_quat sn = vsr_quat_nlerp(vsr_quat_make(7e-45f, 0, 0, 0), vsr_quat_make(0, 0, 0, 0), 0.0f);
+    VT_NEAR(sn.w, 1, 0); VT_CHECK(vsr_quat_is_finite(sn));
 }
 
 /* Seed 4.5: U_x0 = U10 (cos phi + u21 sin phi) walks the great circle from
@@ -112,6 +115,9 @@ static void test_interp_seed(void)
     VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, 0), rq_of(u10)) < 2 * EPS);
     rq u21 = rq_mul(rq_conj(rq_of(u10)), rq_of(u20));
     VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, (float)acos(u21.w)), rq_of(u20)) < 8 * EPS);
+    /* nearly antipodal with a subnormal relative vector part (F6): finite, unit */
+    vsr_quat na = vsr_quat_interp_seed(vsr_quat_make(-1, 7e-45f, 0, 0), vsr_quat_make(1, 0, 0, 0), 1.0f);
+    VT_CHECK(vsr_quat_is_finite(na)); VT_NEAR(rq_norm(rq_of(na)), 1, 2 * EPS);
     /* equal inputs: phi21 = 0, phi clamps to it; returns U10. Beyond phi21 it stops at U20. */
     VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u10, 0.3f), rq_of(u10)) < 2 * EPS);
     VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, 3.0f), rq_of(u20)) < 8 * EPS);

@@ -219,6 +219,11 @@ static void test_parallel_perpendicular(void)
     VT_CHECK(vsr_quat_parallel(a, d, 0) && vsr_quat_perpendicular(a, d, 0));   /* zero vector part */
     VT_CHECK(vsr_quat_parallel(Q(0, 1e-30f, 2e-30f, 3e-30f), Q(0, 1e30f, 2e30f, 3e30f), 1e-6f));
     VT_CHECK(!vsr_quat_parallel(Q(0, NAN, 0, 0), a, 1));
+    /* vector parts whose norm overflows or is subnormal (fuzz finding F2) */
+    VT_CHECK(!vsr_quat_parallel(Q(0, -3.39e38f, 0, 1.75e38f), Q(0, 1, 0, 0), 0));
+    VT_CHECK(!vsr_quat_perpendicular(Q(0, -3.39e38f, 0, 1.75e38f), Q(0, 1, 0, 0), 0));
+    VT_CHECK(vsr_quat_parallel(Q(0, 1.47e-39f, 0, 0), Q(0, 1, 0, 0), 0.1f));
+    VT_CHECK(vsr_quat_perpendicular(Q(0, 1.47e-39f, 0, 0), Q(0, 0, 1, 0), 0.1f));
     /* seed 3.2.4 definitions: S = p_v q_v; parallel iff S - conj S = 0, perpendicular iff S + conj S = 0 */
     vsr_quat s_ab = vsr_quat_mul(vsr_quat_from_vec3(vsr_quat_ve(a)), vsr_quat_from_vec3(vsr_quat_ve(b)));
     VT_CHECK(vsr_vec3_norm(vsr_quat_ve(vsr_quat_sub(s_ab, vsr_quat_conj(s_ab)))) < 1e-5f);

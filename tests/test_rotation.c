@@ -257,6 +257,17 @@ static void test_rotvec(void)
     VT_CHECK(rq_dist_sign(aa, rq_of(rvq)) < 2 * EPS);
     VT_CHECK(vsr_quat_from_axis_angle(vsr_vec3_make(0, 0, 0), 1.0f).w >= 1.0f);
     VT_CHECK(vsr_quat_from_axis_angle(vsr_vec3_make(1, 0, 0), NAN).w >= 1.0f);
+    /* axes whose norm overflows or is subnormal; rotation vectors beyond FLT_MAX (F4, F5) */
+    vsr_quat big = vsr_quat_from_axis_angle(vsr_vec3_make(3e38f, 3e38f, 0), 1.0f);
+    VT_NEAR(rq_norm(rq_of(big)), 1, 2 * EPS); VT_NEAR(big.x, sin(0.5) / sqrt(2.0), 2 * EPS);
+    vsr_quat tiny = vsr_quat_from_axis_angle(vsr_vec3_make(1.4e-45f, 0, 0), 1.0f);
+    VT_NEAR(rq_norm(rq_of(tiny)), 1, 2 * EPS); VT_NEAR(tiny.x, sin(0.5), 2 * EPS);
+    VT_CHECK(vsr_quat_from_rotvec(vsr_vec3_make(3e38f, 3e38f, 0)).w >= 1.0f);
+    /* vec3_normalize: any finite length; zero and non-finite -> zero */
+    vsr_vec3 un = vsr_vec3_normalize(vsr_vec3_make(1e-40f, -1e-40f, 0));
+    VT_NEAR(un.x, sqrt(0.5), 2 * EPS); VT_NEAR(un.y, -sqrt(0.5), 2 * EPS);
+    un = vsr_vec3_normalize(vsr_vec3_make(0, INFINITY, 0));
+    VT_CHECK(un.x == 0 && un.y == 0 && un.z == 0);
 }
 
 static void test_euler(void)
@@ -310,6 +321,9 @@ static void test_euler(void)
     /* ranges */
     vsr_euler rng = vsr_quat_to_euler(vsr_quat_make(-0.1f, 0.2f, -0.9f, 0.3f));
     VT_CHECK(fabsf(rng.roll) <= (float)PI && fabsf(rng.pitch) <= (float)(PI / 2) && fabsf(rng.yaw) <= (float)PI);
+    /* non-finite Euler angles -> identity (F3) */
+    VT_CHECK(vsr_quat_from_euler((vsr_euler){ NAN, 0, 0 }).w >= 1.0f);
+    VT_CHECK(vsr_quat_from_euler((vsr_euler){ 0, INFINITY, 0 }).w >= 1.0f);
     /* zero and NaN -> all zero */
     vsr_euler z = vsr_quat_to_euler(vsr_quat_make(NAN, 0, 0, 0));
     VT_CHECK(z.roll == 0 && z.pitch == 0 && z.yaw == 0);

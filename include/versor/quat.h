@@ -88,11 +88,11 @@ VSR_INLINE vsr_quat vsr_quat_inv(vsr_quat q)
 }
 
 /* Left quotient q^-1 p = conj(q) p / |q|^2, the X with q X = p (seed 3.1.1).
- * Zero q -> zero quaternion. */
+ * Zero q -> zero quaternion (for finite p; 0 x Inf is NaN). */
 VSR_INLINE vsr_quat vsr_quat_ldiv(vsr_quat q, vsr_quat p) { return vsr_quat_mul(vsr_quat_inv(q), p); }
 
 /* Right quotient p q^-1 = p conj(q) / |q|^2, the X with X q = p (seed 3.1.1).
- * Zero q -> zero quaternion. */
+ * Zero q -> zero quaternion (for finite p; 0 x Inf is NaN). */
 VSR_INLINE vsr_quat vsr_quat_rdiv(vsr_quat p, vsr_quat q) { return vsr_quat_mul(p, vsr_quat_inv(q)); }
 
 /* Real part (q + conj q)/2 = w (Appendix A.2). */

@@ -22,7 +22,7 @@ VSR_INLINE vsr_vec3 vsr_quat_rotate_inv(vsr_quat u, vsr_vec3 v)
 
 /* The seed's Q(a) = cos(a/2) + sin(a/2) a_hat (4.3): rotation by |a| about a.
  * Full relative precision from |a| = 1e-38 up (series below 0.3 rad);
- * non-finite a -> identity. w >= 0 only for |a| <= pi. */
+ * non-finite a, or |a| beyond FLT_MAX -> identity. w >= 0 only for |a| <= pi. */
 vsr_quat vsr_quat_from_rotvec(vsr_vec3 a);
 
 /* The seed's Q^-1(u) = 2 atan(|u_v| / u_r) u_hat (4.3), taking the short way:
@@ -46,7 +46,8 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
  * always; non-finite or zero M -> identity. */
 vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
 
-/* q = Rz(yaw) Ry(pitch) Rx(roll): body b from NED n, q_nb. w >= 0. */
+/* q = Rz(yaw) Ry(pitch) Rx(roll): body b from NED n, q_nb. w >= 0.
+ * A non-finite angle -> identity. */
 vsr_quat vsr_quat_from_euler(vsr_euler e);
 
 /* ZYX Euler angles of u = q_nb: roll in [-pi, pi], pitch in [-pi/2, pi/2],

@@ -30,4 +30,8 @@ VSR_INLINE float vsr_vec3_norm(vsr_vec3 v)
 
 VSR_INLINE bool vsr_vec3_is_finite(vsr_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
 
+/* v / |v| for any finite v, subnormal or near FLT_MAX (rescaled exactly by a
+ * power of two first). Zero or non-finite v -> the zero vector. */
+vsr_vec3 vsr_vec3_normalize(vsr_vec3 v);
+
 #endif
