@@ -74,18 +74,21 @@ for bus in ("classic", "fd"):
     eq("assembler saw every frame read", g(n, "node.frames_rx"), g(n, "node.socket_frames"))
     eq("frames_rx = used + rejected + pending", g(n, "node.frames_rx"),
        g(n, "node.frames_used") + g(n, "node.frames_rejected") + g(n, "node.frames_pending"))
-    eq("nothing pending", g(n, "node.frames_pending"), 0)
+    # a replayed TIME frame that arrives in the last assembler timeout is still
+    # pending (a partial sample) when the node stops: it is accounted there
+    pending = g(n, "node.frames_pending")
     # each reject class exactly as injected
     for cls in ("unknown_id", "bad_len", "bad_crc", "wrong_format", "err_frames", "rtr_frames"):
         eq(cls + " = injected", g(n, "node." + cls), g(h, "hostile." + cls))
     eq("bad_counter", g(n, "node.bad_counter"), 0)
     replays = g(h, "hostile.replays")
     if bus == "classic":
-        landed = g(n, "node.duplicates") + g(n, "node.incomplete_frames")
-        eq("duplicates + incomplete frames = replays", landed, replays)
+        landed = g(n, "node.duplicates") + g(n, "node.incomplete_frames") + pending
+        eq("duplicates + incomplete + pending frames = replays", landed, replays)
         eq("incomplete samples = incomplete frames (single-frame replays)", g(n, "node.incomplete_samples"),
            g(n, "node.incomplete_frames"))
     else:
+        eq("nothing pending (one frame a sample)", pending, 0)
         landed = g(n, "node.duplicates") + g(n, "node.dup_samples") + g(n, "node.time_backwards")
         eq("duplicates + duplicate samples + time backwards = replays", landed, replays)
     # the valid stream is intact
