@@ -45,6 +45,21 @@ static bool config_ok(const vsr_node_config *c)
 static void att_restart(vsr_node *n, vsr_quat q)
 {
     vsr_att_init_recon(&n->att, q, n->cfg.method, n->cfg.recon);
+    n->dt_carry = 0.0f;
+}
+
+/* d microseconds as float seconds, with the rounding carried from one
+ * interval to the next (compensated summation): 1000 us is 0.001f, 4.75e-8
+ * too long, and that bias would otherwise scale every integrated angle
+ * (soak finding F8). 1e-6 = 1e-6f + 2.5247573e-15. */
+static float interval_s(vsr_node *n, uint64_t d)
+{
+    float df = (float)d;
+    float t = df * 1e-6f;
+    float err = fmaf(df, 1e-6f, -t) + df * 2.5247573e-15f + n->dt_carry;   /* exact d 1e-6 - t, + carry */
+    float r = t + err;
+    n->dt_carry = err - (r - t);
+    return r;
 }
 
 bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg)
@@ -348,7 +363,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;
     advance(n, s, classic);
 
-    float dt_s = (float)d * 1e-6f;
+    float dt_s = interval_s(n, d);
     uint16_t nb = (uint16_t)(bridged ? miss_t : 0u);
     bool healthy = !bridged && !(s->clip & VSR_IMU_CLIP_GYRO);
     bool integrated = true;
@@ -364,6 +379,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     } else {
         if (bridged) { n->h.gaps_bridged++; mark_degraded(n); }
         if (classic) vsr_att_add_rate(&n->att, s->gyro_b, dt_s);
+        else if (miss_t == 0u && dt_s > 0.0f) vsr_att_add_dtheta_dt(&n->att, s->dtheta_b, dt_s);   /* compensated (F9) */
         else for (uint64_t i = 0; i <= miss_t; i++) vsr_att_add_dtheta(&n->att, s->dtheta_b); /* rate hold */
     }
     if (vsr_att_rejected(&n->att) != rej0) {

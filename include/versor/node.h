@@ -138,6 +138,8 @@ typedef struct {
     bool     has_mag;
     vsr_vec3 mag_b;
     uint32_t mag_seq;
+    float    dt_carry;        /* s: what rounding the microsecond intervals to float
+                                 left out so far, fed into the next interval */
 } vsr_node;
 
 /* Initialises n (cfg NULL: classic defaults). Returns false, and uses the
