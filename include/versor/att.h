@@ -109,7 +109,8 @@ void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt);
 void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt);
 
 /* q_nb at the time of the last accepted sample (w >= 0 not enforced; unit to
- * ~1e-7). Between whole update intervals of CONING2/3/RK4, and over the
+ * ~2e-7 for increments up to 0.05 rad per sample, to 5e-6 for increments
+ * near VSR_ATT_MAX_STEP: fuzz finding F7, docs/fuzz-findings.md). Between whole update intervals of CONING2/3/RK4, and over the
  * provisional last rate interval of RECON_CUBIC, it is the committed attitude
  * propagated by the pending increments (their two-sample composition); that
  * propagation is recomputed, never accumulated. */
