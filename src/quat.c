@@ -74,26 +74,34 @@ vsr_quat vsr_quat_inv_scaled(float w, float x, float y, float z)
     return vsr_quat_make(ldexpf(r.w, -e), ldexpf(r.x, -e), ldexpf(r.y, -e), ldexpf(r.z, -e));
 }
 
-bool vsr_quat_parallel(vsr_quat p, vsr_quat q, float tol)
+/* The unit vector parts of p and q for the seed 3.2.4 predicates: -1 when one
+ * is non-finite (neither relation holds), 0 when one is zero (both hold),
+ * 1 otherwise. */
+static int unit_vector_parts(vsr_quat p, vsr_quat q, vsr_vec3 *pu, vsr_vec3 *qu)
 {
     vsr_vec3 pv = vsr_quat_ve(p), qv = vsr_quat_ve(q);
-    if (!vsr_vec3_is_finite(pv) || !vsr_vec3_is_finite(qv)) return false;
-    vsr_vec3 pu = vsr_vec3_normalize(pv), qu = vsr_vec3_normalize(qv);
-    if (!(vsr_vec3_dot(pu, pu) > 0.0f) || !(vsr_vec3_dot(qu, qu) > 0.0f)) return true;   /* zero vector part */
-    /* (S - conj S)/2 = p_v x q_v for S = p_v q_v (seed 3.2.3); compare unit vectors. */
-    vsr_vec3 c = vsr_vec3_cross(pu, qu);
-    return vsr_vec3_norm(c) <= tol;
+    if (!vsr_vec3_is_finite(pv) || !vsr_vec3_is_finite(qv)) return -1;
+    *pu = vsr_vec3_normalize(pv);
+    *qu = vsr_vec3_normalize(qv);
+    return (vsr_vec3_dot(*pu, *pu) > 0.0f && vsr_vec3_dot(*qu, *qu) > 0.0f) ? 1 : 0;
+}
+
+bool vsr_quat_parallel(vsr_quat p, vsr_quat q, float tol)
+{
+    vsr_vec3 pu, qu;
+    int k = unit_vector_parts(p, q, &pu, &qu);
+    if (k <= 0) return k == 0;
+    /* (S - conj S)/2 = p_v x q_v for S = p_v q_v (seed 3.2.3), on unit vectors. */
+    return vsr_vec3_norm(vsr_vec3_cross(pu, qu)) <= tol;
 }
 
 bool vsr_quat_perpendicular(vsr_quat p, vsr_quat q, float tol)
 {
-    vsr_vec3 pv = vsr_quat_ve(p), qv = vsr_quat_ve(q);
-    if (!vsr_vec3_is_finite(pv) || !vsr_vec3_is_finite(qv)) return false;
-    vsr_vec3 pu = vsr_vec3_normalize(pv), qu = vsr_vec3_normalize(qv);
-    if (!(vsr_vec3_dot(pu, pu) > 0.0f) || !(vsr_vec3_dot(qu, qu) > 0.0f)) return true;   /* zero vector part */
+    vsr_vec3 pu, qu;
+    int k = unit_vector_parts(p, q, &pu, &qu);
+    if (k <= 0) return k == 0;
     /* (S + conj S)/2 = -p_v . q_v (seed 3.2.3), on unit vectors. */
-    float d = vsr_vec3_dot(pu, qu);
-    return fabsf(d) <= tol;
+    return fabsf(vsr_vec3_dot(pu, qu)) <= tol;
 }
 
 float vsr_quat_angle(vsr_quat u)
