@@ -57,12 +57,21 @@ test:
 	echo "==> make test: every test target passed"; echo "targets: $$n passed, 0 failed"
 
 help:
-	@echo "make            build $(LIB)"
-	@echo "make test       every test: $(TEST_TARGETS)"
-	@echo "make sim        the main job: simulator -> vcan0 -> node -> LCM"
-	@echo "make bench      cycle and accuracy benchmarks"
-	@echo "make cross      cross builds for Cortex-M0+/M4F/M7/M33 and RV32IMF"
-	@echo "make clean      remove build/ (keeps .venv and build/vm downloads: make distclean)"
+	@echo "make                build $(LIB)"
+	@echo "make test           every test ($(words $(TEST_TARGETS)) targets: $(TEST_TARGETS))"
+	@echo "make sim            the main job: simulator -> vcan0 -> node -> LCM (SCENARIO=, DURATION=, SIM_ARGS=)"
+	@echo "make bench          cycles per call (host, Cortex-M4F) and the integration accuracy table"
+	@echo "make bench-accuracy the integration accuracy table alone (build/bench/accuracy.md)"
+	@echo "make bounds         the unit tests' measured error bounds (build/bench/bounds.md)"
+	@echo "make cross          cross builds for Cortex-M0+/M4F/M7/M33 and RV32IMF (build/cross/report.md)"
+	@echo "make test-target    the unit tests on an emulated Cortex-M4F (QEMU mps2-an386)"
+	@echo "make fuzz           libFuzzer harnesses (FUZZ_SECONDS=20 each)"
+	@echo "make soak           1e8 samples through the node logic (SOAK_N=)"
+	@echo "make host / tools   the simulation binaries / the LCM tools and types"
+	@echo "make deps / vm      the project venv (.venv) / the QEMU VM for vcan (build/vm)"
+	@echo "make refs           regenerate tests/ref_scipy.h from scipy"
+	@echo "make install        headers, libversor.a and versor.pc into PREFIX"
+	@echo "make clean          remove build/ (keeps .venv and build/vm: make distclean)"
 
 clean:
 	rm -rf $(filter-out $(BUILD)/vm,$(wildcard $(BUILD)/*))
