@@ -1,6 +1,6 @@
 # The main job: simulator -> vcan0 -> firmware node -> LCM, recorded, exported,
 # plotted and summarised (host_sim/run-sim, inside host_sim/vcan-run).
-#   make sim [SCENARIO=default|coning|tumble|constant|static|mixed|replay|FILE] [DURATION=30] [SIM_ARGS="--fd ..."]
+#   make sim [LIVE=1] [SCENARIO=default|coning|tumble|constant|static|mixed|replay|FILE] [DURATION=30] [SIM_ARGS="--fd ..."]
 #   make test-sim   a short --fast variant whose log is checked (tools/sim-summary --check)
 
 SCENARIO ?= default
@@ -11,7 +11,7 @@ SIM_DEPS := host tools $(RECORD_BIN)
 
 .PHONY: sim test-sim
 sim: $(SIM_DEPS)
-	host_sim/run-sim --scenario $(SCENARIO) --duration $(DURATION) $(SIM_ARGS)
+	host_sim/run-sim --scenario $(SCENARIO) --duration $(DURATION) $(if $(LIVE),--live) $(SIM_ARGS)
 
 # Throttled so that the emulated VM keeps every LCM message even on a loaded
 # machine; the full-rate checks are the end-to-end tests (test-e2e).
