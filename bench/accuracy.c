@@ -14,47 +14,17 @@
 #include <stdlib.h>
 #include <string.h>
 #include "versor/versor.h"
+#include "dmath.h"
 
-/* ---- double-precision helpers ------------------------------------------- */
-typedef struct { double w, x, y, z; } dq;
-typedef struct { double x, y, z; } dv;
+/* ---- double-precision helpers: host_sim/dmath.h, plus float conversions -- */
+typedef vsr_dquat dq;
+typedef vsr_dvec3 dv;
 
-static dq dq_mul(dq p, dq q)
-{
-    dq r = { p.w * q.w - p.x * q.x - p.y * q.y - p.z * q.z,
-             p.w * q.x + p.x * q.w + p.y * q.z - p.z * q.y,
-             p.w * q.y + p.y * q.w + p.z * q.x - p.x * q.z,
-             p.w * q.z + p.z * q.w + p.x * q.y - p.y * q.x };
-    return r;
-}
-static dq dq_conj(dq q) { dq r = { q.w, -q.x, -q.y, -q.z }; return r; }
-static dq dq_normalize(dq q)
-{
-    double n = sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-    dq r = { q.w / n, q.x / n, q.y / n, q.z / n }; return r;
-}
-static dq dq_exp(dv a)   /* seed's Q(a) */
-{
-    double n = sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
-    double f = n > 1e-12 ? sin(0.5 * n) / n : 0.5 - n * n / 48.0;
-    dq r = { cos(0.5 * n), f * a.x, f * a.y, f * a.z }; return r;
-}
-static dv dv_add(dv a, dv b) { dv r = { a.x + b.x, a.y + b.y, a.z + b.z }; return r; }
-static dv dv_sub(dv a, dv b) { dv r = { a.x - b.x, a.y - b.y, a.z - b.z }; return r; }
-static dv dv_scale(dv a, double k) { dv r = { a.x * k, a.y * k, a.z * k }; return r; }
-static dv dv_cross(dv a, dv b)
-{ dv r = { a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x }; return r; }
 static dq dq_of(vsr_quat q) { dq r = { q.w, q.x, q.y, q.z }; return r; }
 static vsr_quat dq_to_f(dq q) { return vsr_quat_make((float)q.w, (float)q.x, (float)q.y, (float)q.z); }
 static vsr_vec3 dv_to_f(dv v) { return vsr_vec3_make((float)v.x, (float)v.y, (float)v.z); }
 static dv dv_of(vsr_vec3 v) { dv r = { v.x, v.y, v.z }; return r; }
-/* Attitude error angle of est against truth: e = truth* est, 2 atan2(|e_v|, |e_w|). */
-static double err_angle(dq truth, dq est)
-{
-    dq e = dq_mul(dq_conj(truth), est);
-    return 2.0 * atan2(sqrt(e.x * e.x + e.y * e.y + e.z * e.z), fabs(e.w));
-}
-static double dq_norm(dq q) { return sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
+static double dq_norm(dq q) { return sqrt(vsr_dq_dot(q, q)); }
 
 /* ---- classical coning (CONING.md) --------------------------------------- */
 typedef struct { double alpha, Omega, phi0, h; dq q0; } coning;
@@ -72,7 +42,7 @@ static dq coning_truth(const coning *c, double t)
 {
     double s = sin(0.5 * c->alpha), co = cos(0.5 * c->alpha), ph = c->Omega * t + c->phi0;
     dq u = { co, 0.0, s * cos(ph), s * sin(ph) };
-    return dq_mul(c->q0, u);
+    return vsr_dq_mul(c->q0, u);
 }
 static dv coning_rate(const coning *c, double t)
 {
@@ -104,44 +74,44 @@ static void dref_step(dref *r, dv d)
 {
     switch (r->m) {
     case VSR_ATT_EULER: {
-        dq p = dq_mul(r->q, (dq){ 0.0, d.x, d.y, d.z });
-        r->q = dq_normalize((dq){ r->q.w + 0.5 * p.w, r->q.x + 0.5 * p.x, r->q.y + 0.5 * p.y, r->q.z + 0.5 * p.z });
+        dq p = vsr_dq_mul(r->q, (dq){ 0.0, d.x, d.y, d.z });
+        r->q = vsr_dq_normalize((dq){ r->q.w + 0.5 * p.w, r->q.x + 0.5 * p.x, r->q.y + 0.5 * p.y, r->q.z + 0.5 * p.z });
         break;
     }
-    case VSR_ATT_EXACT: r->q = dq_normalize(dq_mul(r->q, dq_exp(d))); break;
+    case VSR_ATT_EXACT: r->q = vsr_dq_normalize(vsr_dq_mul(r->q, vsr_dq_from_rotvec(d))); break;
     case VSR_ATT_CONING2:
         if (r->n == 0) { r->d[0] = d; r->n = 1; break; }
-        r->q = dq_normalize(dq_mul(r->q, dq_exp(dv_add(dv_add(r->d[0], d), dv_scale(dv_cross(r->d[0], d), 2.0 / 3.0)))));
+        r->q = vsr_dq_normalize(vsr_dq_mul(r->q, vsr_dq_from_rotvec(vsr_dv_add(vsr_dv_add(r->d[0], d), vsr_dv_scale(vsr_dv_cross(r->d[0], d), 2.0 / 3.0)))));
         r->n = 0;
         break;
     case VSR_ATT_CONING3:
         if (r->n < 2) { r->d[r->n++] = d; break; }
         {
             dv a = r->d[0], b = r->d[1];
-            dv p = dv_add(dv_add(dv_add(a, b), d), dv_scale(dv_cross(a, d), 9.0 / 20.0));
-            p = dv_add(p, dv_scale(dv_cross(b, dv_sub(d, a)), 27.0 / 40.0));
-            r->q = dq_normalize(dq_mul(r->q, dq_exp(p)));
+            dv p = vsr_dv_add(vsr_dv_add(vsr_dv_add(a, b), d), vsr_dv_scale(vsr_dv_cross(a, d), 9.0 / 20.0));
+            p = vsr_dv_add(p, vsr_dv_scale(vsr_dv_cross(b, vsr_dv_sub(d, a)), 27.0 / 40.0));
+            r->q = vsr_dq_normalize(vsr_dq_mul(r->q, vsr_dq_from_rotvec(p)));
         }
         r->n = 0;
         break;
     case VSR_ATT_RK4:
         if (r->n == 0) { r->d[0] = d; r->n = 1; break; }
         {   /* RK4 over the two samples on the linear rate matching both increments */
-            dv w0 = dv_sub(dv_scale(r->d[0], 3.0), d), wm = dv_add(r->d[0], d), w1 = dv_sub(dv_scale(d, 3.0), r->d[0]);
+            dv w0 = vsr_dv_sub(vsr_dv_scale(r->d[0], 3.0), d), wm = vsr_dv_add(r->d[0], d), w1 = vsr_dv_sub(vsr_dv_scale(d, 3.0), r->d[0]);
             dq q = r->q, k[4];
             dv ws[4] = { w0, wm, wm, w1 };
             double cs[4] = { 0.0, 0.5, 0.5, 1.0 };
             for (int i = 0; i < 4; i++) {
                 dq qi = q;
                 if (i) { qi.w += cs[i] * k[i - 1].w; qi.x += cs[i] * k[i - 1].x; qi.y += cs[i] * k[i - 1].y; qi.z += cs[i] * k[i - 1].z; }
-                dq p = dq_mul(qi, (dq){ 0.0, ws[i].x, ws[i].y, ws[i].z });
+                dq p = vsr_dq_mul(qi, (dq){ 0.0, ws[i].x, ws[i].y, ws[i].z });
                 k[i] = (dq){ 0.5 * p.w, 0.5 * p.x, 0.5 * p.y, 0.5 * p.z };
             }
             q.w += (k[0].w + 2 * k[1].w + 2 * k[2].w + k[3].w) / 6.0;
             q.x += (k[0].x + 2 * k[1].x + 2 * k[2].x + k[3].x) / 6.0;
             q.y += (k[0].y + 2 * k[1].y + 2 * k[2].y + k[3].y) / 6.0;
             q.z += (k[0].z + 2 * k[1].z + 2 * k[2].z + k[3].z) / 6.0;
-            r->q = dq_normalize(q);
+            r->q = vsr_dq_normalize(q);
         }
         r->n = 0;
         break;
@@ -249,15 +219,15 @@ static dres run_dtheta(const coning *c, vsr_att_method m, long n, bool float_run
         if (done % CHECK_EVERY == 0 || done == n) {
             double tt = (double)done * c->h;
             dq truth = coning_truth(c, tt);
-            double ed = err_angle(truth, ref.q);
+            double ed = vsr_dq_angle_between(truth, ref.q);
             lsq_add(&ld, tt, ed);
             r.err_d = ed;
             if (float_runs) {
-                double ef = err_angle(truth, dq_of(vsr_att_get(&s)));
+                double ef = vsr_dq_angle_between(truth, dq_of(vsr_att_get(&s)));
                 lsq_add(&lf, tt, ef);
                 r.err_f = ef;
                 if (done == 60000) r.err60_f = ef;
-                if (done == n) r.naive_f = err_angle(truth, dq_of(nv.q));
+                if (done == n) r.naive_f = vsr_dq_angle_between(truth, dq_of(nv.q));
             }
         }
     }
@@ -292,7 +262,7 @@ static rres run_rate(const coning *c, vsr_att_method m, vsr_att_recon rc, long n
         double nq = dq_norm(dq_of(q));
         if (fabs(nq - 1.0) > r.maxnorm) r.maxnorm = fabs(nq - 1.0);
         if (k % CHECK_EVERY == 0 || k == n) {
-            double e = err_angle(coning_truth(c, t), dq_of(q));
+            double e = vsr_dq_angle_between(coning_truth(c, t), dq_of(q));
             lsq_add(&l, t, e);
             r.err = e;
             if (k == 60000) r.err60 = e;
@@ -318,7 +288,7 @@ static rres run_jitter_dtheta(const coning *c, vsr_att_method m, bool with_dt, l
         t += (double)dt;
         if (with_dt) vsr_att_add_dtheta_dt(&s, d, dt); else vsr_att_add_dtheta(&s, d);
         if (k % CHECK_EVERY == 0 || k == n) {
-            double e = err_angle(coning_truth(c, t), dq_of(vsr_att_get(&s)));
+            double e = vsr_dq_angle_between(coning_truth(c, t), dq_of(vsr_att_get(&s)));
             lsq_add(&l, t, e);
             r.err = e;
         }
@@ -340,12 +310,12 @@ static double run_rate_double(const coning *c, vsr_att_method m, int cubic, long
         dv d;
         if (cubic) {
             dv wm = coning_rate(c, t - 2 * h), w0 = coning_rate(c, t - h), w1 = coning_rate(c, t), w2 = coning_rate(c, t + h);
-            d = dv_scale(dv_add(dv_scale(dv_add(w0, w1), 13.0), dv_scale(dv_add(wm, w2), -1.0)), h / 24.0);
+            d = vsr_dv_scale(vsr_dv_add(vsr_dv_scale(vsr_dv_add(w0, w1), 13.0), vsr_dv_scale(vsr_dv_add(wm, w2), -1.0)), h / 24.0);
         } else {
-            d = dv_scale(dv_add(coning_rate(c, t - h), coning_rate(c, t)), 0.5 * h);
+            d = vsr_dv_scale(vsr_dv_add(coning_rate(c, t - h), coning_rate(c, t)), 0.5 * h);
         }
         dref_step(&ref, d);
-        if (k % CHECK_EVERY == 0) lsq_add(&l, t, err_angle(coning_truth(c, t), ref.q));
+        if (k % CHECK_EVERY == 0) lsq_add(&l, t, vsr_dq_angle_between(coning_truth(c, t), ref.q));
     }
     return lsq_slope(&l);
 }
@@ -356,11 +326,11 @@ static void run_constant(long n, double *err_given, double *err_exact_math, doub
     const double deg = M_PI / 180.0;
     dv axis = { 0.36, -0.80, 0.48 };   /* generic, not a coordinate axis */
     double an = sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z);
-    dv w = dv_scale(axis, 100.0 * deg / an);
+    dv w = vsr_dv_scale(axis, 100.0 * deg / an);
     vsr_vec3 wf = dv_to_f(w);
     float dtf = 0.001f;
     dq q0 = { 0.3, -0.5, 0.7, 0.2 };
-    q0 = dq_normalize(q0);
+    q0 = vsr_dq_normalize(q0);
     vsr_att s;
     vsr_att_init(&s, dq_to_f(q0), VSR_ATT_EXACT);
     *maxnorm = 0.0;
@@ -375,10 +345,10 @@ static void run_constant(long n, double *err_given, double *err_exact_math, doub
     dq qe = dq_of(vsr_att_get(&s));
     /* truth for the inputs as given: the float rate held for n float dt */
     /* n samples, each over its dt */
-    dq tg = dq_mul(dq_normalize(q0f), dq_exp(dv_scale(dv_of(wf), (double)n * (double)dtf)));
-    dq tm = dq_mul(q0, dq_exp(dv_scale(w, (double)n * 0.001)));
-    *err_given = err_angle(tg, qe);
-    *err_exact_math = err_angle(tm, qe);
+    dq tg = vsr_dq_mul(vsr_dq_normalize(q0f), vsr_dq_from_rotvec(vsr_dv_scale(dv_of(wf), (double)n * (double)dtf)));
+    dq tm = vsr_dq_mul(q0, vsr_dq_from_rotvec(vsr_dv_scale(w, (double)n * 0.001)));
+    *err_given = vsr_dq_angle_between(tg, qe);
+    *err_exact_math = vsr_dq_angle_between(tm, qe);
 }
 
 /* ---- 4. orders: rate linear in time, step halved -------------------------- */
@@ -392,7 +362,7 @@ static dq ref_linear(dq q, dv a, dv b, double t0, double T)
         for (int j = 0; j < 4; j++) {
             dq qj = q;
             if (j) { qj.w += cs[j] * h * k[j - 1].w; qj.x += cs[j] * h * k[j - 1].x; qj.y += cs[j] * h * k[j - 1].y; qj.z += cs[j] * h * k[j - 1].z; }
-            dq p = dq_mul(qj, (dq){ 0.0, a.x + b.x * ts[j], a.y + b.y * ts[j], a.z + b.z * ts[j] });
+            dq p = vsr_dq_mul(qj, (dq){ 0.0, a.x + b.x * ts[j], a.y + b.y * ts[j], a.z + b.z * ts[j] });
             k[j] = (dq){ 0.5 * p.w, 0.5 * p.x, 0.5 * p.y, 0.5 * p.z };
         }
         q.w += h / 6 * (k[0].w + 2 * k[1].w + 2 * k[2].w + k[3].w);
@@ -400,14 +370,14 @@ static dq ref_linear(dq q, dv a, dv b, double t0, double T)
         q.y += h / 6 * (k[0].y + 2 * k[1].y + 2 * k[2].y + k[3].y);
         q.z += h / 6 * (k[0].z + 2 * k[1].z + 2 * k[2].z + k[3].z);
     }
-    return dq_normalize(q);
+    return vsr_dq_normalize(q);
 }
 
 /* Rate samples of w = a + b t at t = i T/n (i = 1..n) after one at t = 0
  * over a 1 us pre-roll (so the rate is known from the start). */
 static double run_order(vsr_att_method m, int n)
 {
-    dq q0 = dq_normalize((dq){ 0.9, 0.1, -0.3, 0.3 });
+    dq q0 = vsr_dq_normalize((dq){ 0.9, 0.1, -0.3, 0.3 });
     dv a = { 1.5, -1.0, 0.6 }, b = { -1.2, 1.6, 1.2 };
     const double T = 2.0, pre = 1e-6;
     vsr_att s;
@@ -415,9 +385,9 @@ static double run_order(vsr_att_method m, int n)
     vsr_att_add_rate(&s, dv_to_f(a), (float)pre);
     for (int i = 1; i <= n; i++) {
         double t = T * i / n;
-        vsr_att_add_rate(&s, dv_to_f(dv_add(a, dv_scale(b, t))), (float)(T / n));
+        vsr_att_add_rate(&s, dv_to_f(vsr_dv_add(a, vsr_dv_scale(b, t))), (float)(T / n));
     }
-    return err_angle(ref_linear(q0, a, b, -pre, T), dq_of(vsr_att_get(&s)));
+    return vsr_dq_angle_between(ref_linear(q0, a, b, -pre, T), dq_of(vsr_att_get(&s)));
 }
 
 int main(int argc, char **argv)

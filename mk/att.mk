@@ -7,9 +7,9 @@
 BENCH_ACC     := $(BUILD)/bench/accuracy
 BENCH_ACC_MD  := $(BUILD)/bench/accuracy.md
 
-$(BENCH_ACC): bench/accuracy.c $(LIB) $(wildcard include/versor/*.h)
+$(BENCH_ACC): bench/accuracy.c host_sim/dmath.h $(LIB) $(wildcard include/versor/*.h)
 	@mkdir -p $(@D)
-	$(HOST_CC) -std=c99 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 $(CPPFLAGS) -o $@ $< $(LIB) -lm
+	$(HOST_CC) -std=c99 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 $(CPPFLAGS) -Ihost_sim -o $@ $< $(LIB) -lm
 
 .PHONY: bench-accuracy
 bench-accuracy: $(BENCH_ACC)
