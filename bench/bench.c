@@ -132,10 +132,24 @@ static vsr_quat random_unit_quat(void)
     return vsr_quat_normalize(vsr_quat_make(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)));
 }
 
+/* q with its largest component in slot k (w, x, y, z), |w| < 1/2 unless k is
+ * w: Shepperd's pivot k in from_mat3 (a trace of the first inputs then models
+ * each of its branches). */
+static vsr_quat pivot_quat(vsr_quat q, unsigned k)
+{
+    float c[4] = { q.w, q.x, q.y, q.z };
+    unsigned big = 0;
+    for (unsigned j = 1; j < 4; j++) if (fabsf(c[j]) > fabsf(c[big])) big = j;
+    float t = c[k]; c[k] = c[big]; c[big] = t;
+    if (k != 0) c[0] *= 0.25f;
+    return vsr_quat_normalize(vsr_quat_make(c[0], c[1], c[2], c[3]));
+}
+
 static void make_inputs(void)
 {
     for (unsigned i = 0; i < ALLOC; i++) {
         q1[i] = random_unit_quat();
+        if (i < 4) q1[i] = pivot_quat(q1[i], i);
         q2[i] = random_unit_quat();
         v1[i] = random_vec3(1.0f);
         v2[i] = random_vec3(1.0f);
@@ -171,6 +185,7 @@ THR(quat_rotate_inv, ov[i] = vsr_quat_rotate_inv(q1[i], v1[i]))
 LAT(quat_rotate_inv, vsr_vec3, v1[0], x = vsr_quat_rotate_inv(q1[i], x), ov[0])
 THR(quat_to_mat3, om[i] = vsr_quat_to_mat3(q1[i]))
 THR(quat_from_mat3, oq[i] = vsr_quat_from_mat3(m1[i]))
+THR(quat_from_mat3_orthonormal, oq[i] = vsr_quat_from_mat3_orthonormal(m1[i]))
 LAT(mat3_roundtrip, vsr_quat, q1[0], x = vsr_quat_from_mat3(vsr_quat_to_mat3(x)), oq[0])
 THR(quat_from_euler, oq[i] = vsr_quat_from_euler(e1[i]))
 THR(quat_to_euler, oe[i] = vsr_quat_to_euler(q1[i]))
@@ -235,6 +250,7 @@ SET(qq_q, vsr_quat_mul) SET(qq_q, vsr_quat_ldiv) SET(q_q, vsr_quat_normalize) SE
 SET(q_f, vsr_quat_norm) SET(q_f, vsr_quat_angle) SET(qq_f, vsr_quat_dot) SET(qq_f, vsr_quat_angle_between)
 SET(qqf_b, vsr_quat_parallel) SET(qv_q, vsr_quat_deriv)
 SET(qv_v, vsr_quat_rotate) SET(qv_v, vsr_quat_rotate_inv) SET(q_m, vsr_quat_to_mat3) SET(m_q, vsr_quat_from_mat3)
+SET(m_q, vsr_quat_from_mat3_orthonormal)
 SET(e_q, vsr_quat_from_euler) SET(q_e, vsr_quat_to_euler) SET(v_q, vsr_quat_from_rotvec) SET(q_v, vsr_quat_to_rotvec)
 SET(vf_q, vsr_quat_from_axis_angle) SET(vv_q, vsr_quat_from_two_vectors)
 SET(qqf_q, vsr_quat_slerp) SET(qqf_q, vsr_quat_nlerp) SET(mv_v, vsr_mat3_mul_vec3) SET(mm_m, vsr_mat3_mul)
@@ -258,6 +274,7 @@ static const struct routine routines[] = {
     ROW("quat_rotate_inv", thr_quat_rotate_inv, lat_quat_rotate_inv, vsr_quat_rotate_inv, qv_v),
     ROW("quat_to_mat3", thr_quat_to_mat3, 0, vsr_quat_to_mat3, q_m),
     ROW("quat_from_mat3", thr_quat_from_mat3, lat_mat3_roundtrip, vsr_quat_from_mat3, m_q),
+    ROW("quat_from_mat3_orthonormal", thr_quat_from_mat3_orthonormal, 0, vsr_quat_from_mat3_orthonormal, m_q),
     ROW("quat_from_euler", thr_quat_from_euler, 0, vsr_quat_from_euler, e_q),
     ROW("quat_to_euler", thr_quat_to_euler, lat_euler_roundtrip, vsr_quat_to_euler, q_e),
     ROW("quat_from_rotvec", thr_quat_from_rotvec, 0, vsr_quat_from_rotvec, v_q),

@@ -113,13 +113,13 @@ mca_rows() {
       END { if (sub_ && add_ && !used) printf "dead\t%s\n", k }' "$f"
   done
   while IFS=$'\t' read -r _ k calls ins; do
-    sum=0
+    sum=0; max=0
     for f in "$D/mca/$k".*.s; do
       c=$(gawk '/^Total Cycles:/ { print $3 }' "$f.out")
       [ -n "$c" ] || { sum=; break; }
-      sum=$((sum + c))
+      sum=$((sum + c)); [ "$c" -gt "$max" ] && max=$c
     done
-    printf 'tr\t%s\t%s\t%s\t%s\n' "$k" "$calls" "$ins" "${sum:-?}"
+    printf 'tr\t%s\t%s\t%s\t%s\t%s\n' "$k" "$calls" "$ins" "${sum:-?}" "${sum:+$max}"
   done < "$D/mca/trace.tsv"
 }
 
@@ -195,7 +195,7 @@ TXT
   }
   $1 == "trow"  { trow[$2] = $3; next }
   $1 == "cg"    { cg[$2] = $3; next }
-  $1 == "tr"    { tcalls[trow[$2]] = $3; tins[trow[$2]] = $4; tcyc[trow[$2]] = $5; next }
+  $1 == "tr"    { tcalls[trow[$2]] = $3; tins[trow[$2]] = $4; tcyc[trow[$2]] = $5; tmax[trow[$2]] = $6; next }
   $1 == "base"  { bins[$2] = $3; next }
   $1 == "bytes" { bytes[$2] = $3; next }
   $1 == "dead"  { dead[trow[$2]] = 1; next }
@@ -220,13 +220,14 @@ TXT
         (r in cg) ? cg[r] : "-", (s in bytes) ? bytes[s] : "-", f1(m4_ins(r)), f1(m4_cyc(r))
     }
     print "\n## Cortex-M4F targets (gcc -O2 -ffp-contract=fast -fno-math-errno)\n"
-    print "| routine | target | M4F instr/call | M4F cycles/call (llvm-mca) | met | notes |"
-    print "|---|---|--:|--:|---|---|"
+    print "| routine | target | M4F instr/call | M4F cycles/call (llvm-mca) | worst call (llvm-mca) | met | notes |"
+    print "|---|---|--:|--:|--:|---|---|"
     tgt("quat_mul", 23, 28, "<= 23 instructions, <= 28 cycles")
     tgt("quat_rotate", 24, 27, "<= 24 instructions, <= 27 cycles")
     tgt("quat_normalize", 0, 45, "<= 45 cycles, exact to 2 eps")
     tgt("quat_to_mat3", 0, 36, "<= 36 cycles")
     tgt("quat_from_mat3", 0, 80, "<= 80 cycles")
+    tgt("quat_from_mat3_orthonormal", 0, 80, "<= 80 cycles")
     tgt("att_dtheta_coning2", 0, 120, "<= 120 cycles per sample")
     print "\n## How each figure is obtained\n"
     print "- **host thr**: " clk["host"] " ticks per call, independent calls over 256 inputs, routine inlined where its header"
@@ -250,14 +251,18 @@ TXT
     print "  charge 100 cycles). A static model: no flash wait states, no branch-taken refill, so a board"
     print "  can be slower; DWT CYCCNT on a board is the truth (the same bench.c prints it there)."
   }
-  function tgt(r, imax, cmax, text,   ins, cyc, ok) {
+  function tgt(r, imax, cmax, text,   ins, cyc, ok, worst) {
     ins = m4_ins(r); cyc = m4_cyc(r); ok = "yes"
     if (imax > 0 && (ins == "" || ins + 0 > imax + 0.05)) ok = "NO"
     if (cyc == "" || cyc + 0 > cmax + 0.05) ok = "NO"
+    # every modelled call within the target, not only their mean (for the
+    # integrator, per sample of one stream: the mean)
+    worst = (r in tmax) && tmax[r] != "" && tcalls[r] > 0 ? (r ~ /^att_/ ? "-" : tmax[r]) : "?"
+    if (worst != "-" && (worst == "?" || worst + 0 > cmax)) ok = "NO"
     note = ""
     if (r in dead) note = "2 of the instructions are a dead `sub sp`/`add sp` pair gcc 12 leaves around by-value float aggregates (gone when inlined)"
     if (r == "quat_normalize") note = (note == "" ? "" : note "; ") "accuracy: " \
       ((r in unit) ? unit[r] " eps (make test-target, normalize_unit_err)" : "run make test-target for the measured error")
-    printf "| %s | %s | %s | %s | %s | %s |\n", r, text, f1(ins), f1(cyc), ok, note
+    printf "| %s | %s | %s | %s | %s | %s | %s |\n", r, text, f1(ins), f1(cyc), worst, ok, note
   }'
 flags_table

@@ -378,12 +378,21 @@ static void check_from_mat3(vsr_mat3 m, vsr_quat q)
         CHECK(q_finite(r) && q_unit_err(r) <= 4.0 * EPS, "from_mat3 = " QF ", documented unit always", QA(r));
         CHECK(r.w >= 0.0f, "from_mat3 = " QF ", documented w >= 0", QA(r));
     }
-    /* An exact rotation matrix gives its quaternion back (up to sign). */
+    /* The Shepperd-only form: finite for any M, identity for a non-finite one. */
+    vsr_quat o = vsr_quat_from_mat3_orthonormal(m);
+    if (!finite) CHECK(q_is_identity(o), "from_mat3_orthonormal non-finite = " QF ", documented identity", QA(o));
+    else CHECK(q_finite(o) && o.w >= 0.0f, "from_mat3_orthonormal = " QF ", documented finite, w >= 0", QA(o));
+    /* An exact rotation matrix gives its quaternion back (up to sign), both ways. */
     vsr_quat u = unit_of(q);
-    vsr_quat b = vsr_quat_from_mat3(vsr_quat_to_mat3(u));
+    vsr_mat3 mu = vsr_quat_to_mat3(u);
+    vsr_quat b = vsr_quat_from_mat3(mu);
     CHECK(b.w >= 0.0f && q_unit_err(b) <= 4.0 * EPS, "from_mat3(to_mat3" QF ") = " QF, QA(u), QA(b));
     double ang = dq_angle_between(dq_of(b), dq_of(u));
     CHECK(ang <= 32.0 * EPS, "from_mat3(to_mat3" QF ") = " QF ", off by %g rad", QA(u), QA(b), ang);
+    vsr_quat bo = vsr_quat_from_mat3_orthonormal(mu);
+    CHECK(bo.w >= 0.0f && q_unit_err(bo) <= 8.0 * EPS, "from_mat3_orthonormal(to_mat3" QF ") = " QF, QA(u), QA(bo));
+    ang = dq_angle_between(dq_of(bo), dq_of(u));
+    CHECK(ang <= 32.0 * EPS, "from_mat3_orthonormal(to_mat3" QF ") = " QF ", off by %g rad", QA(u), QA(bo), ang);
 }
 
 static void check_euler(vsr_euler e, vsr_quat q)

@@ -1,6 +1,10 @@
 /* Direction cosine matrix <-> quaternion. M v_b = v_a for u = q_ab. */
 #include "versor/rotation.h"
 
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+
 /* Enough for a defect (|M^T M - I|) of 0.1 to converge to float precision. */
 #define FROM_MAT3_MAX_STEPS 8
 /* Relative size of the part of (K + I) q not along q below which the step
@@ -58,6 +62,52 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
         if (!(res > FROM_MAT3_RESIDUAL * pq * qq)) break;   /* NaN stops too */
     }
     return q.w < 0.0f ? vsr_quat_scale(q, -1.0f) : q;
+}
+
+/* copysignf(0.5f, x) as four integer instructions (gcc 12 spends six). */
+static inline float half_with_sign_of(float x)
+{
+    union { float f; uint32_t u; } b;
+    b.f = x;
+    b.u = (b.u & 0x80000000u) | 0x3f000000u;
+    return b.f;
+}
+
+/* q = col / (2 sqrt(kk)) for Shepperd's column col of K + I = 4 q q^T and its
+ * diagonal entry kk = 4 q_k^2, half = +-1/2 making w >= 0. Every entry of M
+ * enters col once: a non-finite M, or one so large that the sum of col
+ * overflows, gives the identity. Each pivot returns through its own copy (no
+ * joins: the four paths cost 67-79 cycles on a Cortex-M4F). */
+static inline vsr_quat shepperd_scale(vsr_quat col, float kk, float half)
+{
+    float sum = (col.w + col.x) + (col.y + col.z);
+    if (!isfinite(sum)) return vsr_quat_identity();
+    return vsr_quat_scale(col, half / sqrtf(kk));
+}
+
+vsr_quat vsr_quat_from_mat3_orthonormal(vsr_mat3 M)
+{
+    float m00 = M.m[0][0], m01 = M.m[0][1], m02 = M.m[0][2];
+    float m10 = M.m[1][0], m11 = M.m[1][1], m12 = M.m[1][2];
+    float m20 = M.m[2][0], m21 = M.m[2][1], m22 = M.m[2][2];
+    float tr = m00 + m11 + m22;
+    /* Shepperd's pivot, taken as soon as it is known to be good: the column
+     * k of K + I whose diagonal kk = 4 q_k^2 is at least 1 (tr > 0 makes
+     * 1 + tr > 1; otherwise the largest of the other three, which sum to
+     * 3 - tr >= 3). */
+    if (tr > 0.0f)
+        return shepperd_scale(vsr_quat_make(1.0f + tr, m21 - m12, m02 - m20, m10 - m01), 1.0f + tr, 0.5f);
+    if (m00 >= m11) {                  /* two compares on every path */
+        if (m00 >= m22) {
+            float kk = 1.0f + m00 - m11 - m22, w = m21 - m12;
+            return shepperd_scale(vsr_quat_make(w, kk, m01 + m10, m02 + m20), kk, half_with_sign_of(w));
+        }
+    } else if (m11 >= m22) {
+        float kk = 1.0f - m00 + m11 - m22, w = m02 - m20;
+        return shepperd_scale(vsr_quat_make(w, m01 + m10, kk, m12 + m21), kk, half_with_sign_of(w));
+    }
+    float kk = 1.0f - m00 - m11 + m22, w = m10 - m01;
+    return shepperd_scale(vsr_quat_make(w, m02 + m20, m12 + m21, kk), kk, half_with_sign_of(w));
 }
 
 vsr_vec3 vsr_mat3_mul_vec3(vsr_mat3 m, vsr_vec3 v)

@@ -191,6 +191,90 @@ static void test_dcm_non_orthogonal(void)
     VT_CHECK(vsr_quat_is_finite(vsr_quat_from_mat3(nn)));
 }
 
+/* Shepperd alone, for an orthonormal M: the same bound as from_mat3 over
+ * every pivot, near pi about every axis, and its documented corners. */
+static void test_dcm_orthonormal(void)
+{
+    vt_rng r = vt_rng_make(26);
+    double werr = 0, wunit = 0, wagree = 0, wpi = 0;
+    int pivots[4] = { 0, 0, 0, 0 };
+    for (int n = 0; n < N_RANDOM + 3000; n++) {
+        vsr_mat3 m;
+        if (n < N_RANDOM) {
+            m = vsr_quat_to_mat3(draw_unit_quat(&r));
+        } else {               /* within 1e-4 of pi: a rounded double matrix */
+            vsr_vec3 axis = n < N_RANDOM + 3 ? vsr_vec3_make(n == N_RANDOM, n == N_RANDOM + 1, n == N_RANDOM + 2)
+                                             : draw_unit_vec3(&r);
+            double ang = PI - vt_rng_uniform(&r, 0, 1e-4);
+            rv ax = rv_of(axis);
+            double na = rv_norm(ax);
+            rv a = { ax.x / na * ang, ax.y / na * ang, ax.z / na * ang };
+            rm rmat = rq_to_mat(rv_to_quat(a));
+            for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] = (float)rmat.m[i][j];
+        }
+        rm rmm;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        rq want = rm_to_quat(rm_nearest_rotation(rmm));
+        vsr_quat q = vsr_quat_from_mat3_orthonormal(m);
+        double e = rq_dist_sign(q, want) / EPS;
+        if (n < N_RANDOM) { if (e > werr) werr = e; } else if (e > wpi) wpi = e;
+        double eu = fabs(rq_norm(rq_of(q)) - 1.0) / EPS;
+        if (eu > wunit) wunit = eu;
+        double ea = rq_dist_sign(q, rq_of(vsr_quat_from_mat3(m))) / EPS;
+        if (ea > wagree) wagree = ea;
+        VT_CHECK(q.w >= 0.0f);
+        float tr = m.m[0][0] + m.m[1][1] + m.m[2][2];
+        int k = tr > 0.0f ? 0 : m.m[0][0] >= m.m[1][1] ? (m.m[0][0] >= m.m[2][2] ? 1 : 3)
+                                                       : (m.m[1][1] >= m.m[2][2] ? 2 : 3);
+        pivots[k]++;
+    }
+    vt_measure("from_mat3_orthonormal_err", werr, "eps");
+    vt_measure("from_mat3_orthonormal_near_pi_err", wpi, "eps");
+    vt_measure("from_mat3_orthonormal_unit_err", wunit, "eps");
+    vt_measure("from_mat3_orthonormal_vs_from_mat3", wagree, "eps");
+    VT_LE(werr, 8);
+    VT_LE(wpi, 8);
+    VT_LE(wunit, 4);
+    VT_LE(wagree, 8);
+    for (int k = 0; k < 4; k++) VT_LE(500, pivots[k]);     /* every pivot exercised */
+    /* exactly pi about x, y, z, and w = -0 from a -0 off-diagonal: w >= 0 */
+    vsr_mat3 px = { { { 1, 0, 0 }, { 0, -1, -0.0f }, { 0, 0, -1 } } };
+    vsr_quat q = vsr_quat_from_mat3_orthonormal(px);
+    VT_CHECK(q.w >= 0.0f && fabsf(q.x) == 1.0f && q.y == 0.0f && q.z == 0.0f);
+    px.m[1][2] = 0.0f; px.m[2][1] = -0.0f;
+    q = vsr_quat_from_mat3_orthonormal(px);
+    VT_CHECK(q.w >= 0.0f && fabsf(q.x) == 1.0f);
+    vsr_mat3 py = { { { -1, 0, 0 }, { 0, 1, 0 }, { 0, 0, -1 } } };
+    q = vsr_quat_from_mat3_orthonormal(py);
+    VT_CHECK(q.w >= 0.0f && fabsf(q.y) == 1.0f && q.x == 0.0f && q.z == 0.0f);
+    vsr_mat3 pz = { { { -1, 0, 0 }, { 0, -1, 0 }, { 0, 0, 1 } } };
+    q = vsr_quat_from_mat3_orthonormal(pz);
+    VT_CHECK(q.w >= 0.0f && fabsf(q.z) == 1.0f && q.x == 0.0f && q.y == 0.0f);
+    vsr_mat3 id = { { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } } };
+    q = vsr_quat_from_mat3_orthonormal(id);
+    VT_CHECK(q.w == 1.0f && q.x == 0.0f && q.y == 0.0f && q.z == 0.0f);
+    /* documented non-rotations: a zero M gives (0, 1/2, 0, 0); a non-finite
+     * entry anywhere, on any pivot's path, or an overflowing sum -> identity */
+    vsr_mat3 z = { { { 0 } } };
+    q = vsr_quat_from_mat3_orthonormal(z);
+    VT_CHECK(q.w == 0.0f && q.x == 0.5f && q.y == 0.0f && q.z == 0.0f);
+    const vsr_mat3 bases[4] = { id, px, py, pz };
+    const float bad[3] = { NAN, INFINITY, -INFINITY };
+    for (int b = 0; b < 4; b++)
+        for (int i = 0; i < 9; i++)
+            for (int v = 0; v < 3; v++) {
+                vsr_mat3 m = bases[b];
+                m.m[i / 3][i % 3] = bad[v];
+                q = vsr_quat_from_mat3_orthonormal(m);
+                VT_CHECK(q.w == 1.0f && q.x == 0.0f && q.y == 0.0f && q.z == 0.0f);
+            }
+    vsr_mat3 huge = { { { FLT_MAX, 0, 0 }, { 0, FLT_MAX, 0 }, { 0, 0, FLT_MAX } } };
+    q = vsr_quat_from_mat3_orthonormal(huge);
+    VT_CHECK(q.w == 1.0f && q.x == 0.0f);
+    vsr_mat3 big = { { { 1e30f, 0, 0 }, { 0, 1e30f, 0 }, { 0, 0, 1e30f } } };   /* finite, not unit */
+    VT_CHECK(vsr_quat_is_finite(vsr_quat_from_mat3_orthonormal(big)));
+}
+
 static void test_rotvec(void)
 {
     vt_rng r = vt_rng_make(25);
@@ -392,6 +476,7 @@ void suite_rotation(void)
     test_dcm();
     test_dcm_near_pi();
     test_dcm_non_orthogonal();
+    test_dcm_orthonormal();
     test_rotvec();
     test_euler();
     test_two_vectors();

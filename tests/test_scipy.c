@@ -24,7 +24,7 @@ static double vmax(vsr_vec3 v, const float r[3], double scale)
 
 void suite_scipy(void)
 {
-    double e_mul = 0, e_rot = 0, e_tm = 0, e_fm = 0, e_frv = 0, e_trv = 0, e_te = 0, e_fe = 0, e_sl = 0;
+    double e_mul = 0, e_rot = 0, e_tm = 0, e_fm = 0, e_fo = 0, e_frv = 0, e_trv = 0, e_te = 0, e_fe = 0, e_sl = 0;
     for (int i = 0; i < REF_SCIPY_N; i++) {
         vsr_quat p = qa(scipy_p[i]), q = qa(scipy_q[i]);
         double d;
@@ -38,6 +38,7 @@ void suite_scipy(void)
             d = fabs(m.m[k / 3][k % 3] - scipy_mat_p[i][k]);               if (d > e_tm) e_tm = d;
         }
         d = qdist(vsr_quat_from_mat3(ms), scipy_quat_of_mat_p[i]);         if (d > e_fm) e_fm = d;
+        d = qdist(vsr_quat_from_mat3_orthonormal(ms), scipy_quat_of_mat_p[i]); if (d > e_fo) e_fo = d;
         vsr_vec3 a = va(scipy_rotvec_in[i]);
         d = qdist(vsr_quat_from_rotvec(a), scipy_quat_of_rotvec[i]);       if (d > e_frv) e_frv = d;
         vsr_vec3 rvp = vsr_quat_to_rotvec(p);
@@ -53,6 +54,7 @@ void suite_scipy(void)
     vt_measure("rotate_vs_scipy", e_rot / EPS, "eps rel to norm(v)");
     vt_measure("to_mat3_vs_scipy", e_tm / EPS, "eps");
     vt_measure("from_mat3_vs_scipy", e_fm / EPS, "eps");
+    vt_measure("from_mat3_orthonormal_vs_scipy", e_fo / EPS, "eps");
     vt_measure("from_rotvec_vs_scipy", e_frv / EPS, "eps");
     vt_measure("to_rotvec_vs_scipy", e_trv / EPS, "eps abs");
     vt_measure("to_euler_vs_scipy", e_te / EPS, "eps abs rad");

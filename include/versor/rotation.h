@@ -46,6 +46,15 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
  * always; non-finite or zero M -> identity. */
 vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
 
+/* The quaternion of a rotation matrix M (w >= 0) by Shepperd's method alone,
+ * for an M known to be orthonormal (from vsr_quat_to_mat3, or kept so by the
+ * caller): as accurate as vsr_quat_from_mat3 on such an M at under half the
+ * cost, with no correction. Any other M gives a finite quaternion that is
+ * neither unit nor the nearest rotation (|q| is off by about the defect
+ * |M^T M - I|; a zero M gives (0, 1/2, 0, 0)): use vsr_quat_from_mat3 there.
+ * A non-finite M, or one whose entries overflow when summed -> identity. */
+vsr_quat vsr_quat_from_mat3_orthonormal(vsr_mat3 m);
+
 /* q = Rz(yaw) Ry(pitch) Rx(roll): body b from NED n, q_nb. w >= 0.
  * A non-finite angle -> identity. */
 vsr_quat vsr_quat_from_euler(vsr_euler e);
