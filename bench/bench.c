@@ -233,6 +233,7 @@ KIND(v_f, float, (vsr_vec3 v), (v1[i]), of[i] =, return v.x;)
 KIND(vv_v, vsr_vec3, (vsr_vec3 v, vsr_vec3 w), (v1[i], v2[i]), ov[i] =, (void)w; return v;)
 KIND(av, void, (vsr_att *s, vsr_vec3 d), (&att, dth[i]), , (void)s; (void)d;)
 KIND(avf, void, (vsr_att *s, vsr_vec3 w, float dt), (&att, v1[i], 1e-3f), , (void)s; (void)w; (void)dt;)
+KIND(avd, void, (vsr_att *s, vsr_vec3 d, float dt), (&att, dth[i], 1e-3f), , (void)s; (void)d; (void)dt;)
 KIND(a_q, vsr_quat, (const vsr_att *s), (&att), oq[i] =, (void)s; return q1[0];)
 
 /* One row per routine: the inlined loops (may be absent), the pointer kind. */
@@ -255,7 +256,7 @@ SET(e_q, vsr_quat_from_euler) SET(q_e, vsr_quat_to_euler) SET(v_q, vsr_quat_from
 SET(vf_q, vsr_quat_from_axis_angle) SET(vv_q, vsr_quat_from_two_vectors)
 SET(qqf_q, vsr_quat_slerp) SET(qqf_q, vsr_quat_nlerp) SET(mv_v, vsr_mat3_mul_vec3) SET(mm_m, vsr_mat3_mul)
 SET(v_f, vsr_vec3_norm) SET(vv_v, vsr_vec3_cross)
-SET(av, vsr_att_add_dtheta) SET(avf, vsr_att_add_rate) SET(a_q, vsr_att_get)
+SET(av, vsr_att_add_dtheta) SET(avf, vsr_att_add_rate) SET(avd, vsr_att_add_dtheta_dt) SET(a_q, vsr_att_get)
 
 #define ROW(name, thr, lat, fn, kind) { name, thr, lat, set_##fn, call_##kind, #kind, -1 }
 #define ATT(name, fn, kind, method) { name, 0, 0, set_##fn, call_##kind, #kind, method }
@@ -293,6 +294,9 @@ static const struct routine routines[] = {
     ATT("att_dtheta_rk4", vsr_att_add_dtheta, av, VSR_ATT_RK4),
     ATT("att_dtheta_coning2", vsr_att_add_dtheta, av, VSR_ATT_CONING2),
     ATT("att_dtheta_coning3", vsr_att_add_dtheta, av, VSR_ATT_CONING3),
+    ATT("att_dtheta_dt_exact", vsr_att_add_dtheta_dt, avd, VSR_ATT_EXACT),
+    ATT("att_dtheta_dt_coning2", vsr_att_add_dtheta_dt, avd, VSR_ATT_CONING2),
+    ATT("att_dtheta_dt_coning3", vsr_att_add_dtheta_dt, avd, VSR_ATT_CONING3),
     ATT("att_rate_euler", vsr_att_add_rate, avf, VSR_ATT_EULER),
     ATT("att_rate_exact", vsr_att_add_rate, avf, VSR_ATT_EXACT),
     ATT("att_rate_rk4", vsr_att_add_rate, avf, VSR_ATT_RK4),
@@ -335,6 +339,7 @@ static void att_prepare(const struct routine *r)
     vsr_att_init(&att, q1[1], (vsr_att_method)r->method);
     for (unsigned j = 0; j < 6; j++) {
         if (r->call == call_avf) vsr_att_add_rate(&att, v1[j], 1e-3f);
+        else if (r->call == call_avd) vsr_att_add_dtheta_dt(&att, dth[j], 1e-3f);
         else vsr_att_add_dtheta(&att, dth[j]);
     }
 }

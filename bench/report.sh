@@ -23,6 +23,7 @@ cg_rows() {
     if [ -f "$f" ]; then
       gawk -v row="$name" '
         function sym(row) {
+          if (row ~ /^att_dtheta_dt/) return "vsr_att_add_dtheta_dt"
           if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
           if (row ~ /^att_rate/) return "vsr_att_add_rate"
           return "vsr_" row
@@ -180,6 +181,7 @@ TXT
   true
 } | gawk -F'\t' '
   function sym(row) {
+    if (row ~ /^att_dtheta_dt/) return "vsr_att_add_dtheta_dt"
     if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
     if (row ~ /^att_rate/) return "vsr_att_add_rate"
     return "vsr_" row
