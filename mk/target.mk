@@ -32,7 +32,7 @@ arm-deps:
 qemu-deps:
 	@$(APT) qemu-system-arm
 
-$(TGT)/lib/%.o: src/%.c $(wildcard include/versor/*.h) | arm-deps
+$(TGT)/lib/%.o: src/%.c $(wildcard include/versor/*.h) mk/target.mk | arm-deps
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_ARCH) $(LIB_FLAGS) $(OPT) -g $(TGT_SECTIONS) $(CPPFLAGS) -c $< -o $@
 
