@@ -242,15 +242,19 @@ static void feed(vsr_att *s, vsr_vec3 d, vsr_vec3 lo, float dur)
     case VSR_ATT_CONING2:
         if (s->n_dth == 0) { hold(s, d, lo, dur); break; }
         s->n_dth = 0;
-        if (!(precise && ratio_ok(s->dth_dur[0] / dur))) {  /* the hot path: no division, no trig */
-            commit(s, vsr_rotvec_expm1(coning2(s->dth[0], d, 2.0f / 3.0f)));
-            break;
-        }
         {
-            float h1 = s->dth_dur[0], t = h1 + dur;
+            /* equal intervals (the usual case: no division), else the
+             * jitter-aware weight (h1 + h2)^2 / (6 h1 h2) */
+            float h1 = s->dth_dur[0], k = 2.0f / 3.0f;
+            bool equal = !(h1 < dur || h1 > dur);
+            if (!(precise && (equal || ratio_ok(h1 / dur)))) {   /* the lean path: no division, no trig */
+                commit(s, vsr_rotvec_expm1(coning2(s->dth[0], d, k)));
+                break;
+            }
+            if (!equal) { float t = h1 + dur; k = t * t / (6.0f * h1 * dur); }
             vsr_vec3 err = vsr_vec3_add(s->dth_lo[0], lo);
             vsr_vec3 phi = vsum(s->dth[0], d, &err);
-            phi = vsum(phi, vsr_vec3_scale(vsr_vec3_cross(s->dth[0], d), t * t / (6.0f * h1 * dur)), &err);
+            phi = vsum(phi, vsr_vec3_scale(vsr_vec3_cross(s->dth[0], d), k), &err);
             expm1_split(phi, err, &e, &e_lo);
             commit_split(s, e, e_lo);
         }
