@@ -129,21 +129,28 @@ static void test_dcm(void)
     VT_CHECK(vsr_quat_from_mat3(vsr_quat_to_mat3(vsr_quat_make(-0.5f, 0.5f, 0.5f, 0.5f))).w >= 0.0f);
 }
 
+/* A rotation within 1e-4 of pi (about x, y, z for n = 0, 1, 2, then random
+ * axes), the double matrix rounded to float. */
+static vsr_mat3 mat3_near_pi(vt_rng *r, int n)
+{
+    vsr_vec3 axis = n < 3 ? vsr_vec3_make(n == 0, n == 1, n == 2) : draw_unit_vec3(r);
+    double ang = PI - vt_rng_uniform(r, 0, 1e-4);
+    rv ax = rv_of(axis);
+    double na = rv_norm(ax);
+    rv a = { ax.x / na * ang, ax.y / na * ang, ax.z / na * ang };
+    rm rmat = rq_to_mat(rv_to_quat(a));
+    vsr_mat3 m;
+    for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] = (float)rmat.m[i][j];
+    return m;
+}
+
 /* Rotations within 1e-4 of pi about every axis: Shepperd's pivot keeps full precision. */
 static void test_dcm_near_pi(void)
 {
     vt_rng r = vt_rng_make(23);
     double worst = 0;
     for (int n = 0; n < 3000; n++) {
-        vsr_vec3 axis = n < 3 ? vsr_vec3_make(n == 0, n == 1, n == 2) : draw_unit_vec3(&r);
-        double ang = PI - vt_rng_uniform(&r, 0, 1e-4);
-        rv ax = rv_of(axis);
-        double na = rv_norm(ax);
-        rv a = { ax.x / na * ang, ax.y / na * ang, ax.z / na * ang };
-        rq ru = rv_to_quat(a);
-        rm rmat = rq_to_mat(ru);
-        vsr_mat3 m;
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] = (float)rmat.m[i][j];
+        vsr_mat3 m = mat3_near_pi(&r, n);
         rm rmf;
         for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmf.m[i][j] = m.m[i][j];
         double e = rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rmf)));
@@ -199,19 +206,7 @@ static void test_dcm_orthonormal(void)
     double werr = 0, wunit = 0, wagree = 0, wpi = 0;
     int pivots[4] = { 0, 0, 0, 0 };
     for (int n = 0; n < N_RANDOM + 3000; n++) {
-        vsr_mat3 m;
-        if (n < N_RANDOM) {
-            m = vsr_quat_to_mat3(draw_unit_quat(&r));
-        } else {               /* within 1e-4 of pi: a rounded double matrix */
-            vsr_vec3 axis = n < N_RANDOM + 3 ? vsr_vec3_make(n == N_RANDOM, n == N_RANDOM + 1, n == N_RANDOM + 2)
-                                             : draw_unit_vec3(&r);
-            double ang = PI - vt_rng_uniform(&r, 0, 1e-4);
-            rv ax = rv_of(axis);
-            double na = rv_norm(ax);
-            rv a = { ax.x / na * ang, ax.y / na * ang, ax.z / na * ang };
-            rm rmat = rq_to_mat(rv_to_quat(a));
-            for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] = (float)rmat.m[i][j];
-        }
+        vsr_mat3 m = n < N_RANDOM ? vsr_quat_to_mat3(draw_unit_quat(&r)) : mat3_near_pi(&r, n - N_RANDOM);
         rm rmm;
         for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
         rq want = rm_to_quat(rm_nearest_rotation(rmm));
