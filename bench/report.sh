@@ -252,6 +252,9 @@ TXT
     print "  back-to-back stream, per sample. Calls are modelled as the branches they are (llvm-mca would"
     print "  charge 100 cycles). A static model: no flash wait states, no branch-taken refill, so a board"
     print "  can be slower; DWT CYCCNT on a board is the truth (the same bench.c prints it there)."
+    print "  The first four inputs have their largest component in w, x, y and z in turn, so the 8 calls"
+    print "  take every branch of Shepperd'"'"'s pivot. **worst call**: the slowest of the 8; a target is met only"
+    print "  when the mean and every call are within it."
   }
   function tgt(r, imax, cmax, text,   ins, cyc, ok, worst) {
     ins = m4_ins(r); cyc = m4_cyc(r); ok = "yes"
