@@ -238,12 +238,12 @@ static void take_attitude(vsr_node *n)
 }
 
 /* The unwrapped seq of wire seq raw: classic u16 extended by its signed
- * distance from the previous one; FD as is. */
+ * distance from the newest seq counted (seq_top); FD as is. */
 static uint32_t seq_unwrap(const vsr_node *n, bool classic, uint32_t raw)
 {
-    if (!n->have_prev || !classic) return raw;
-    uint16_t d = (uint16_t)((raw - n->seq_raw_prev) & 0xFFFFu);
-    return (d & 0x8000u) ? n->seq_prev - (uint32_t)(0x10000u - d) : n->seq_prev + d;
+    if (!n->have_top || !classic) return raw;
+    uint16_t d = (uint16_t)((raw - n->seq_top) & 0xFFFFu);
+    return (d & 0x8000u) ? n->seq_top - (uint32_t)(0x10000u - d) : n->seq_top + d;
 }
 
 /* The unwrapped time of wire time raw (classic: signed 32-bit distance from
@@ -257,16 +257,62 @@ static uint64_t time_unwrap(const vsr_node *n, bool classic, uint64_t raw)
     return n->t_prev >= back ? n->t_prev - back : raw;
 }
 
-/* Makes s the current sample of the timeline. */
-static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic)
+/* True when wire seq distance sd (mod 2^16 classic, 2^32 FD) is ahead. */
+static bool seq_ahead(bool classic, uint32_t sd)
 {
+    return sd != 0u && sd < (classic ? 0x8000u : 0x80000000u);
+}
+
+/* No sample accepted for stale_us of host time: the timeline has gone quiet
+ * (a host clock that went back restarts the wait). */
+static bool timeline_quiet(vsr_node *n, uint64_t rx)
+{
+    if (rx < n->rx_ok) n->rx_ok = rx;
+    return rx - n->rx_ok > stale_us(n);
+}
+
+/* ---- the books (node.h): every seq up to seq_top is counted once ------ */
+
+static void add_lost(vsr_node *n, uint64_t k)
+{
+    uint64_t t = (uint64_t)n->h.samples_lost + k;
+    n->h.samples_lost = (uint32_t)(t > 0xFFFFFFFFu ? 0xFFFFFFFFu : t);
+}
+
+/* True when unwrapped seq q is not counted yet (ahead of seq_top). */
+static bool books_ahead(const vsr_node *n, uint32_t q)
+{
+    uint32_t a = q - n->seq_top;
+    return !n->have_top || (a != 0u && a < 0x80000000u);
+}
+
+/* Counts q, ahead of seq_top, in the caller's class: the seqs between never
+ * arrived (so far) and are lost. */
+static void books_take(vsr_node *n, uint32_t q)
+{
+    if (n->have_top) add_lost(n, (uint64_t)(q - n->seq_top) - 1u);
+    n->seq_top = q;
+    n->have_top = true;
+}
+
+/* The newest sample taken or counted invalid: later ones must be after it. */
+static void set_front(vsr_node *n, const vsr_imu_sample *s)
+{
+    n->front_raw = s->time_us;
+    n->front_seq = s->seq;
+}
+
+/* Makes s (received at host time rx) the current sample of the timeline. */
+static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t rx)
+{
+    n->rx_ok = rx;
     n->t_prev = time_unwrap(n, classic, s->time_us);
     n->seq_prev = seq_unwrap(n, classic, s->seq);
     n->raw_prev = s->time_us;
     n->seq_raw_prev = (uint16_t)(s->seq & 0xFFFFu);
     n->have_prev = true;
     n->cand = false;
-    n->skipped = 0;
+    set_front(n, s);
 }
 
 static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
@@ -278,30 +324,36 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     if (s->has_mag && (s->valid & VSR_IMU_VALID_MAG)) { n->has_mag = true; n->mag_b = s->mag_b; n->mag_seq = s->seq; }
     bool ok_input = usable(s);
     vsr_vec3 zero = vsr_vec3_make(0.0f, 0.0f, 0.0f);
+    uint32_t q = seq_unwrap(n, classic, s->seq);
+    bool ahead = books_ahead(n, q);
+    /* After the newest sample taken or counted invalid? If not, it is a
+     * repeat, a late or reordered one, or that newest time was bogus. */
+    uint64_t df = 0;
+    bool fresh = !n->have_top || time_after(classic, n->front_raw, s->time_us, &df);
 
     if (!ok_input) {
         /* Sensor-invalid: counted, not integrated, time not advanced (the next
-         * good sample bridges over it), unless it repeats or goes back. Its
-         * seq is not counted lost. */
-        uint64_t d0 = 0;
-        if (n->have_prev && !time_after(classic, n->raw_prev, s->time_us, &d0)) {
-            uint32_t sd0 = (s->seq - (classic ? n->seq_raw_prev : n->seq_prev)) & (classic ? 0xFFFFu : 0xFFFFFFFFu);
-            if (d0 == 0u && sd0 == 0u) { n->h.dup_samples++; return; }
+         * good sample bridges over it), unless it repeats or goes back. */
+        if (!fresh) {
+            if (df == 0u && s->seq == n->front_seq) { n->h.dup_samples++; return; }
             n->h.time_backwards++;
-            if (sd0 != 0u && sd0 < (classic ? 0x8000u : 0x80000000u) && n->skipped < UINT16_MAX) n->skipped++;
+            if (ahead) books_take(n, q);
             return;
         }
         n->h.samples_invalid++;
-        if (n->skipped < UINT16_MAX) n->skipped++;
+        if (ahead) books_take(n, q);
+        set_front(n, s);
         mark_degraded(n);
         settle_status(n, false);
-        emit_record(n, s, rx, time_unwrap(n, classic, s->time_us), seq_unwrap(n, classic, s->seq), 0.0f, 0, false);
+        emit_record(n, s, rx, time_unwrap(n, classic, s->time_us), q, 0.0f, 0, false);
         return;
     }
     if (s->clip & VSR_IMU_CLIP_GYRO) n->h.samples_clipped++;
 
-    if (!n->have_prev) {
-        advance(n, s, classic);
+    if (!n->have_prev && fresh) {
+        if (ahead) books_take(n, q);
+        else n->seq_top = q;   /* seq inconsistent with the invalid ones before */
+        advance(n, s, classic, rx);
         n->h.samples_ok++;
         n->rate_last = classic ? s->gyro_b : zero;
         settle_status(n, false);
@@ -310,27 +362,40 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     }
 
     uint64_t d = 0;
-    bool after = time_after(classic, n->raw_prev, s->time_us, &d);
-    uint32_t sd = (s->seq - (classic ? n->seq_raw_prev : n->seq_prev)) & (classic ? 0xFFFFu : 0xFFFFFFFFu);
+    uint32_t sd = 0;
+    bool after = false;
+    if (n->have_prev) {
+        after = time_after(classic, n->raw_prev, s->time_us, &d) && fresh;
+        sd = (s->seq - (classic ? n->seq_raw_prev : n->seq_prev)) & (classic ? 0xFFFFu : 0xFFFFFFFFu);
+    }
 
     if (!after) {
-        if (d == 0u && sd == 0u) { n->h.dup_samples++; return; }
+        if (n->have_prev && d == 0u && sd == 0u) { n->h.dup_samples++; return; }
         /* Not after the current time: rejected, unless it completes a run of
          * resync_n samples consistent among themselves (a sensor reset, or the
-         * current time was a bogus jump ahead): then that run is the timeline. */
-        uint64_t dc = 0;
-        if (n->cand && time_after(classic, n->cand_raw, s->time_us, &dc) && dc <= resync_gap_us(n)) n->cand_n++;
-        else { n->cand = true; n->cand_n = 1; }
-        n->cand_raw = s->time_us;
-        if (n->cand_n < n->cfg.resync_n) {
+         * current time was a bogus jump ahead): then that run is the timeline.
+         * A sample whose seq is already counted is an old sample of this
+         * timeline (a late copy, a replay, a reordered one): it joins a run
+         * only once the timeline has accepted nothing for stale_us (a sensor
+         * that restarts falls silent first), so late copies never resync. */
+        bool joins = ahead || timeline_quiet(n, rx);
+        if (joins) {
+            uint64_t dc = 0;
+            if (n->cand && time_after(classic, n->cand_raw, s->time_us, &dc) && dc <= resync_gap_us(n)) n->cand_n++;
+            else { n->cand = true; n->cand_n = 1; }
+            n->cand_raw = s->time_us;
+        }
+        if (!joins || n->cand_n < n->cfg.resync_n) {
             n->h.time_backwards++;
             /* Its seq, if ahead, is not "lost": it arrived and was rejected. */
-            if (sd != 0u && sd < (classic ? 0x8000u : 0x80000000u) && n->skipped < UINT16_MAX) n->skipped++;
+            if (ahead) books_take(n, q);
             return;
         }
         n->h.resyncs++;
         n->h.samples_ok++;
-        advance(n, s, classic);
+        if (ahead) books_take(n, q);
+        else { n->seq_top = q; n->have_top = true; }   /* old seqs: the books restart here */
+        advance(n, s, classic, rx);
         att_restart(n, n->q_good);
         mark_invalid(n);
         n->rate_last = classic ? s->gyro_b : zero;
@@ -338,9 +403,10 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
         return;
     }
 
-    /* Missing samples: by seq when it is consistent, else by time. Gaps are
-     * classified by time once the period is known (by seq until then). */
-    bool seq_ok = sd != 0u && sd < (classic ? 0x8000u : 0x80000000u);
+    /* Missing samples: counted by seq when it is consistent, else by time.
+     * Gaps are classified by time once the period is known (by seq until then). */
+    bool seq_ok = seq_ahead(classic, sd);
+    bool next = ahead && n->have_top && q - n->seq_top == 1u;   /* nothing in between */
     uint32_t per = n->h.period_us;
     uint64_t miss_t = 0;
     if (per > 0) {
@@ -349,19 +415,18 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     } else if (seq_ok) {
         miss_t = sd - 1u;
     }
-    uint64_t miss_s = seq_ok ? (uint64_t)(sd - 1u) : miss_t;
-    uint64_t lost = miss_s > n->skipped ? miss_s - n->skipped : 0u;
-    n->h.samples_lost += (uint32_t)(lost > 0xFFFFFFFFu ? 0xFFFFFFFFu : lost);
+    if (ahead) books_take(n, q);
+    else { add_lost(n, miss_t); n->seq_top = q; }   /* seq inconsistent: the time gap */
     bool long_gap = d > max_gap_us(n) || miss_t > n->cfg.bridge_max;
     bool bridged = !long_gap && miss_t > 0u;
 
     /* Learn the period from clean consecutive-seq intervals. */
-    if (per == 0 && sd == 1u && !long_gap && n->skipped == 0) {
+    if (per == 0 && sd == 1u && !long_gap && next) {
         if (d < n->learn_min) n->learn_min = (uint32_t)d;
         if (++n->learn_n >= LEARN_N) n->h.period_us = n->learn_min;
     }
     if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;
-    advance(n, s, classic);
+    advance(n, s, classic, rx);
 
     float dt_s = interval_s(n, d);
     uint16_t nb = (uint16_t)(bridged ? miss_t : 0u);

@@ -46,13 +46,17 @@ typedef struct {
     uint16_t healthy_n;       /* healthy samples before DEGRADED/INVALID clear; default 20 */
     uint16_t resync_n;        /* consecutive, mutually consistent samples older than the
                                  current time that make the node accept them as its new
-                                 timeline (sensor reset, or a bogus jump ahead); default 5 */
+                                 timeline (sensor reset, or a bogus jump ahead); default 5.
+                                 Old samples (seq already counted, below) join such a run
+                                 only once the timeline has accepted nothing for stale_us:
+                                 late copies and replays never resync a live stream */
     uint32_t max_gap_us;      /* any interval longer than this is a long gap; 0 (default)
                                  = automatic: 100 ms while the period is unknown, then
                                  only the bridge_max rule. Also bounds the spacing
                                  within a resync run (automatic: bridge_max + 2 periods) */
     uint32_t stale_us;        /* no sample for this long (host time) = stale; 0 (default)
-                                 = automatic: max(50 ms, 4 (bridge_max + 1) periods) */
+                                 = automatic: max(50 ms, 4 (bridge_max + 1) periods).
+                                 Also the quiet time before old samples may resync */
 } vsr_node_config;
 
 /* Defaults for an encoding (VSR_IMU_RATE classic or VSR_IMU_DELTA FD). */
@@ -82,17 +86,28 @@ typedef struct {
  *   can.samples_ok == samples_in (+ samples still in the assembler queue, normally 0)
  *   samples_in     == samples_ok + dup_samples + time_backwards + samples_invalid
  * and for a sender whose seq and time both advance by one sample per sample,
- * every seq from the first received to the last is exactly one of samples_ok,
- * samples_invalid, time_backwards (with a seq ahead) or samples_lost. */
+ * whatever the bus does to its samples (loses, repeats, reorders, delays them),
+ * every seq from the first received to the newest is exactly one of
+ * samples_ok, samples_invalid, time_backwards (with a seq ahead of every seq
+ * counted before it) or samples_lost. A seq is counted when it or a later one
+ * arrives: one arriving after a later one stays lost (it is time_backwards),
+ * a repeat is dup_samples or time_backwards.
+ * One exception, which the protocol cannot tell from a sensor that restarted
+ * on its old timeline: resync_n mutually consistent old samples (seq and time
+ * behind) that arrive after the timeline has accepted nothing for stale_us
+ * are taken as the new timeline (resyncs), and the count restarts at the one
+ * taken: each seq from it to the newest counted before counts twice (once the
+ * stream is past it again). Old samples arriving sooner never do this. */
 typedef struct {
     vsr_can_asm_stats can;
     uint32_t samples_in;       /* samples from the assembler */
     uint32_t samples_ok;       /* accepted in time order (integrated, or used to start) */
-    uint32_t samples_lost;     /* samples that never arrived: seq gaps (time gaps when seq
-                                  is inconsistent) minus the samples of the gap that did
-                                  arrive but were counted invalid or time_backwards */
-    uint32_t dup_samples;      /* same seq and time as the previous sample: dropped */
-    uint32_t time_backwards;   /* time not after the previous sample's: dropped */
+    uint32_t samples_lost;     /* seqs passed over: a later seq arrived first (by time when
+                                  the seq is inconsistent, e.g. not ahead of the newest) */
+    uint32_t dup_samples;      /* same seq and time as the newest sample taken or counted
+                                  invalid: dropped */
+    uint32_t time_backwards;   /* time not after the newest sample taken or counted
+                                  invalid: dropped (resync_n consistent ones: a resync) */
     uint32_t samples_invalid;  /* sensor fault flag or gyro/dtheta invalid: not integrated */
     uint32_t samples_clipped;  /* gyro/dtheta clip bits set: integrated, DEGRADED */
     uint32_t gaps_bridged;     /* gaps of 1..bridge_max missing samples, bridged */
@@ -125,11 +140,14 @@ typedef struct {
     uint16_t seq_raw_prev;
     uint32_t seq_prev;        /* ... unwrapped seq */
     uint64_t rx_last;         /* host time of the last sample */
+    uint64_t rx_ok;           /* host time of the last accepted sample */
     uint32_t learn_min;
     uint8_t  learn_n;
     uint16_t invalid_left, degraded_left;
-    uint16_t skipped;         /* samples since the previous accepted one that arrived but
-                                 were not used (invalid, rejected): not lost */
+    bool     have_top;
+    uint32_t seq_top;         /* the books: every seq up to this one is counted once */
+    uint64_t front_raw;       /* the newest sample taken or counted invalid: wire time */
+    uint32_t front_seq;       /* ... and wire seq */
     bool     cand;            /* resync candidate timeline */
     uint64_t cand_raw;
     uint16_t cand_n;
