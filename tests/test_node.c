@@ -10,6 +10,14 @@
 static vsr_node N;                 /* static: same footprint on the target */
 static vsr_node_output LAST;
 static unsigned long NREC, NONFINITE;
+/* node.h's one exception to the seq books, seen from the records alone: a
+ * record of a taken sample whose seq is not after the newest record's is a
+ * resync onto old samples, where the books restart; RECOUNTED sums the seqs
+ * it makes count twice (from it to the newest counted before). */
+static uint32_t REC_TOP;
+static bool REC_ANY;
+static uint64_t RECOUNTED;
+static unsigned long RECOUNTS;
 
 static vsr_vec3 v3(float x, float y, float z) { vsr_vec3 v; v.x = x; v.y = y; v.z = z; return v; }
 
@@ -21,6 +29,15 @@ static void drain_out(void)
         if (!vsr_quat_is_finite(o.q_nb) || !vsr_vec3_is_finite(o.rate_b) || !isfinite(o.dt_s) ||
             fabs(rq_norm(rq_of(o.q_nb)) - 1.0) > 1e-5) NONFINITE++;
         LAST = o;
+        bool taken = !(o.sample.flags & VSR_IMU_F_FAULT) && (o.sample.valid & VSR_IMU_VALID_GYRO);
+        if (REC_ANY && taken && (int32_t)(o.seq - REC_TOP) <= 0) {
+            RECOUNTED += (uint64_t)(REC_TOP - o.seq) + 1u;
+            RECOUNTS++;
+            REC_TOP = o.seq;
+        } else if (!REC_ANY || (int32_t)(o.seq - REC_TOP) > 0) {
+            REC_TOP = o.seq;
+        }
+        REC_ANY = true;
     }
 }
 
@@ -29,6 +46,9 @@ static void reset(const vsr_node_config *c)
     VT_CHECK(vsr_node_init(&N, c));
     NREC = 0;
     NONFINITE = 0;
+    REC_ANY = false;
+    RECOUNTED = 0;
+    RECOUNTS = 0;
 }
 
 /* A simulated sensor: wire time/seq/counter and the frames it sends. */
@@ -578,6 +598,370 @@ static void garbage(void)
     }
 }
 
+/* ---- late delivery: stalls, bursts, late copies (node.h's seq books) --- */
+
+static vsr_node REF;               /* the same stream without the extra deliveries */
+
+/* A sample's frames to node nd from host time *rx on, frame_gap_us apart. */
+static void feed(vsr_node *nd, const vsr_can_ids *ids, const vsr_imu_sample *s, uint64_t *rx, uint32_t frame_gap_us)
+{
+    vsr_can_frame f[4];
+    size_t n = 1;
+    if (s->kind == VSR_IMU_DELTA) vsr_can_encode_fd(ids, s, &f[0]);
+    else n = vsr_can_encode_classic(ids, s, f);
+    for (size_t i = 0; i < n; i++) (void)vsr_node_push_frame(nd, &f[i], *rx += frame_gap_us);
+}
+
+/* Delivers s to N (and to REF at the same host times when also_ref). */
+static void deliver(sensor *se, const vsr_imu_sample *s, uint32_t frame_gap_us, bool also_ref)
+{
+    uint64_t rx_ref = se->rx_us;
+    feed(&N, &se->ids, s, &se->rx_us, frame_gap_us);
+    drain_out();
+    if (also_ref) {
+        vsr_node_output o;
+        feed(&REF, &se->ids, s, &rx_ref, frame_gap_us);
+        while (vsr_node_pop_output(&REF, &o)) {}
+    }
+}
+
+/* node.h's books for a sender whose seq and time advance together, seqs
+ * first..last (unwrapped) received: each is exactly one of samples_ok,
+ * samples_invalid, time_backwards with a seq ahead (back_ahead) or
+ * samples_lost, plus the seqs counted twice by a resync onto old samples
+ * (RECOUNTED, node.h's exception); and the sample identities. */
+static bool books_balance(uint64_t first, uint64_t last, uint32_t back_ahead)
+{
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    uint64_t sum = (uint64_t)h->samples_ok + h->samples_invalid + back_ahead + h->samples_lost;
+    bool ok = VT_CHECK(sum == last - first + 1u + RECOUNTED);
+    ok &= VT_CHECK(RECOUNTS <= h->resyncs);
+    ok &= VT_CHECK(h->can.samples_ok == h->samples_in + (uint32_t)vsr_can_asm_ready(&N.can));
+    ok &= VT_CHECK(h->samples_in == h->samples_ok + h->dup_samples + h->time_backwards + h->samples_invalid);
+    if (!ok)
+        printf("    seqs %llu..%llu (%llu, + %llu recounted): ok %lu invalid %lu lost %lu (+ %lu backwards ahead) = %llu; "
+               "in %lu dup %lu backwards %lu resyncs %lu stale %lu long %lu bridged %lu\n", (unsigned long long)first,
+               (unsigned long long)last, (unsigned long long)(last - first + 1u), (unsigned long long)RECOUNTED,
+               (unsigned long)h->samples_ok, (unsigned long)h->samples_invalid, (unsigned long)h->samples_lost,
+               (unsigned long)back_ahead, (unsigned long long)sum, (unsigned long)h->samples_in,
+               (unsigned long)h->dup_samples, (unsigned long)h->time_backwards, (unsigned long)h->resyncs,
+               (unsigned long)h->stale_events, (unsigned long)h->gaps_long, (unsigned long)h->gaps_bridged);
+    return ok;
+}
+
+/* The anomaly seen once in a loaded VM (ok + lost = sent + 3): the sender
+ * stalls for longer than stale_us (the node polls, goes stale), then its
+ * samples arrive late in a burst, and copies of five of them (a replay, or a
+ * gateway repeating) arrive right after, mutually consistent and older than
+ * the newest. They are old samples of the live timeline, not a new one: each
+ * is time_backwards, the node does not resync onto them, and its attitude is
+ * that of the stream alone. (Before the fix: a resync onto the fifth copy,
+ * counted ok again, and its two successors counted lost again: + 3.) */
+static void late_copies_after_stall(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        c.q0_nb = generic_q0();
+        reset(&c);
+        VT_CHECK(vsr_node_init(&REF, &c));
+        const uint32_t P = 5000;   /* 200 Hz, as in the VM runs */
+        sensor se = sensor_make(kd, 7000000u, 500);
+        vsr_vec3 w = exact_rate(300, -200, 100);
+        static vsr_imu_sample sent[100];
+        int ns = 0;
+        for (int k = 0; k < 30; k++) {
+            sent[ns] = next_sample(&se, w, P);
+            deliver(&se, &sent[ns++], 50u, true);
+            se.rx_us += P - 200u;
+        }
+        /* 200 ms without a frame; versor-node polls every 10 ms. */
+        for (int k = 0; k < 20; k++) {
+            se.rx_us += 10000u;
+            (void)vsr_node_poll(&N, se.rx_us);
+            (void)vsr_node_poll(&REF, se.rx_us);
+        }
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        VT_CHECK(h->stale_events == 1 && vsr_node_get_status(&N) == VSR_NODE_INVALID);
+        /* The 40 samples of the stall arrive at once, then copies of 63..67. */
+        for (int k = 0; k < 40; k++) { sent[ns] = next_sample(&se, w, P); deliver(&se, &sent[ns++], 20u, true); }
+        for (int k = 63 - 30; k <= 67 - 30; k++) deliver(&se, &sent[30 + k], 20u, false);
+        VT_CHECK(h->time_backwards == 5 && h->resyncs == 0 && LAST.seq == sent[ns - 1].seq);
+        for (int k = 0; k < 25; k++) {
+            sent[ns] = next_sample(&se, w, P);
+            deliver(&se, &sent[ns++], 50u, true);
+            se.rx_us += P - 200u;
+        }
+        VT_CHECK(h->resyncs == 0 && h->samples_lost == 0 && h->samples_ok == (uint32_t)ns && h->time_backwards == 5);
+        VT_CHECK(h->samples_ok + h->samples_lost == (uint32_t)ns);   /* the identity the VM run checks */
+        books_balance(500u, 500u + (uint64_t)ns - 1u, 0);
+        VT_CHECK(same_q(vsr_node_attitude(&N), vsr_node_attitude(&REF)) && LAST.status == VSR_NODE_VALID);
+        VT_CHECK(NONFINITE == 0);
+    }
+}
+
+/* node.h's exception: old samples arriving after the timeline has accepted
+ * nothing for stale_us look like a sensor that restarted on its old timeline
+ * (the protocol cannot tell): resync_n of them are taken, and the books
+ * restart at the one taken, so the seqs from it to the newest counted before
+ * count twice. Here copies of 20..24 come first after a 100 ms pause (the
+ * sensor ran on: 100 samples lost), then the stream resumes at 140. */
+static void quiet_copies_taken_as_restart(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        c.period_us = 1000;
+        reset(&c);
+        sensor se = sensor_make(kd, 3000000u, 2000);
+        vsr_vec3 w = exact_rate(10, -20, 30);
+        static vsr_imu_sample sent[40];
+        for (int k = 0; k < 40; k++) { sent[k] = next_sample(&se, w, 1000u); deliver(&se, &sent[k], 50u, false); se.rx_us += 850u; }
+        for (int k = 0; k < 10; k++) (void)vsr_node_poll(&N, se.rx_us += 10000u);
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        VT_CHECK(h->stale_events == 1 && h->resyncs == 0);
+        for (int k = 20; k < 25; k++) deliver(&se, &sent[k], 20u, false);
+        VT_CHECK(h->resyncs == 1 && h->time_backwards == 4 && LAST.seq == 2024u && LAST.status == VSR_NODE_INVALID);
+        VT_CHECK(RECOUNTS == 1 && RECOUNTED == 16u);   /* 2024 .. 2039 */
+        for (int k = 0; k < 100; k++) (void)next_sample(&se, w, 1000u);
+        for (int k = 0; k < 30; k++) { vsr_imu_sample s = next_sample(&se, w, 1000u); deliver(&se, &s, 50u, false); se.rx_us += 850u; }
+        VT_CHECK(h->samples_ok == 71u && h->samples_lost == 115u && LAST.seq == 2169u && LAST.status == VSR_NODE_VALID);
+        books_balance(2000u, 2169u, 0);
+    }
+}
+
+/* A sample whose time is a bogus jump ahead (its seq is right), then the
+ * stream, one sample of it lost: the stream's samples are time_backwards with
+ * a seq ahead until resync_n of them agree; the lost one is lost. */
+static void bogus_jump_books(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        c.period_us = 1000;
+        reset(&c);
+        sensor se = sensor_make(kd, 9000000u, 65500);   /* classic: seq wraps in the run */
+        vsr_vec3 w = exact_rate(0, 50, 0);
+        for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+        vsr_imu_sample j = next_sample(&se, w, 1000u);
+        j.time_us += kind ? (1ull << 50) : 0x40000000u;
+        push_frames(&se, &j);
+        send(&se, w, 1000u);
+        (void)next_sample(&se, w, 1000u);                /* never arrives */
+        for (int k = 0; k < 4; k++) send(&se, w, 1000u);
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        VT_CHECK(h->resyncs == 1 && h->time_backwards == 4 && h->samples_lost == 1 && h->gaps_long == 1);
+        for (int k = 0; k < 10; k++) send(&se, w, 1000u);
+        books_balance(65500u, 65500u + 46u, 4);
+        VT_CHECK(LAST.seq == 65546u && RECOUNTS == 0);
+    }
+}
+
+/* Sensor-invalid samples repeated (a copy under another counter, one that
+ * got past the assembler's memory) and overtaking: each seq is counted once. */
+static void invalid_repeated_and_reordered(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        c.period_us = 1000;
+        reset(&c);
+        sensor se = sensor_make(kd, 100000u, 40);
+        vsr_vec3 w = exact_rate(-30, 0, 60);
+        for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        /* Three invalid ones, a late copy of the first, then a good one. */
+        vsr_imu_sample a[3];
+        for (int k = 0; k < 3; k++) { a[k] = next_sample(&se, w, 1000u); a[k].flags = VSR_IMU_F_FAULT; push_frames(&se, &a[k]); }
+        push_frames(&se, &a[0]);
+        VT_CHECK(h->samples_invalid == 3 && h->time_backwards == 1 && h->can.duplicates == 0);
+        send(&se, w, 1000u);
+        VT_CHECK(LAST.bridged == 3 && LAST.integrated && h->samples_lost == 0);
+        /* The same invalid sample again under the next counter: a duplicate. */
+        vsr_imu_sample b = next_sample(&se, w, 1000u);
+        b.valid = VSR_IMU_VALID_ACCEL;
+        push_frames(&se, &b);
+        b.counter = vsr_can_counter_next(kd, b.counter);
+        se.counter = vsr_can_counter_next(kd, se.counter);
+        push_frames(&se, &b);
+        VT_CHECK(h->samples_invalid == 4 && h->dup_samples == 1);
+        /* An invalid sample overtakes a good one: the good one, older than a
+         * sample already counted, is time_backwards, and stays lost. */
+        vsr_imu_sample g = next_sample(&se, w, 1000u), f = next_sample(&se, w, 1000u);
+        f.flags = VSR_IMU_F_FAULT;
+        push_frames(&se, &f);
+        push_frames(&se, &g);
+        send(&se, w, 1000u);
+        VT_CHECK(h->samples_invalid == 5 && h->time_backwards == 2 && h->samples_lost == 1);
+        VT_CHECK(LAST.bridged == 3 && LAST.integrated && h->resyncs == 0);   /* b, g, f */
+        for (int k = 0; k < 5; k++) send(&se, w, 1000u);
+        books_balance(40u, LAST.seq, 0);
+        VT_CHECK(LAST.seq == 40u + 30u + 3u + 1u + 1u + 2u + 1u + 5u - 1u);
+    }
+}
+
+/* A sensor that restarts (seq and time from zero) without a pause: its
+ * samples are old ones of the current timeline until the timeline has
+ * accepted nothing for stale_us (50 ms here); then resync_n of them are
+ * taken as the new timeline. */
+static void sensor_restart(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        c.period_us = 1000;
+        reset(&c);
+        sensor se = sensor_make(kd, 8000000u, 1000);
+        vsr_vec3 w = exact_rate(25, 25, 0);
+        for (int k = 0; k < 40; k++) send(&se, w, 1000u);
+        uint64_t rx_ok = LAST.rx_time_us;
+        se.t_us = 0; se.seq = 0;
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        int k = 0;
+        while (h->resyncs == 0 && k < 200) { send(&se, w, 1000u); k++; }
+        VT_CHECK(h->resyncs == 1 && LAST.seq == (uint32_t)(k - 1) && LAST.status == VSR_NODE_INVALID);
+        VT_CHECK(LAST.rx_time_us > rx_ok + 50000u && LAST.rx_time_us < rx_ok + 50000u + 6000u);
+        VT_CHECK(h->time_backwards == (uint32_t)(k - 1));
+        for (int i = 0; i < 20; i++) send(&se, w, 1000u);
+        VT_CHECK(LAST.status == VSR_NODE_VALID && LAST.integrated && h->resyncs == 1);
+    }
+}
+
+/* The books under random stall-like delivery, for a sender whose seq and
+ * time advance together (one sample per period): a seeded channel mixes, per
+ * step, in-order samples; runs of lost samples around bridge_max; sensor-
+ * invalid samples; samples broken on the bus (a frame missing or corrupted);
+ * repeated and swapped frames; a sample overtaken by its successor; host
+ * pauses just below, just above and well beyond stale_us (polled every 10 ms
+ * like versor-node), after which the samples of the pause either arrive late
+ * in one burst or never; runs of late copies of recent samples; polls at host
+ * times later than the frames that follow (the clock seen going back). The
+ * streams start near the classic u32 us and u16 seq wraps (FD: u32 seq).
+ * After each run: every seq from the first to the last exactly once in ok,
+ * invalid or lost (this sender never has time_backwards with a seq ahead),
+ * no resync, the sample identities, finite unit records. */
+#define HIST_N 48u
+static void stall_property(void)
+{
+#ifndef STALL_SEED                         /* -DSTALL_SEED=.. -DSTALL_RUNS=..: longer host runs */
+#define STALL_SEED 0x57A11u
+#define STALL_RUNS 24
+#endif
+    vt_rng r = vt_rng_make(STALL_SEED);
+    static vsr_imu_sample hist[HIST_N];
+    unsigned long samples = 0, runs_bad = 0;
+    uint32_t back = 0, stale = 0, wraps = 0, longg = 0, invalid = 0, resyncs = 0;
+    uint64_t recounted = 0;
+    for (int run = 0; run < STALL_RUNS; run++) {
+        vsr_imu_kind kd = (run & 1) ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        uint32_t P = (run & 4) ? 5000u : 1000u;
+        vsr_node_config c = vsr_node_config_default(kd);
+        if (run & 2) c.period_us = P;            /* else learned */
+        reset(&c);
+        uint64_t stale_wait = 24u * (uint64_t)P > 50000u ? 24u * (uint64_t)P : 50000u;   /* node.h automatic */
+        uint64_t t0 = kd == VSR_IMU_RATE ? 0xFFFFFFFFull - (vt_rng_u64(&r) % (300u * (uint64_t)P))
+                                         : (1ull << 40) + vt_rng_u64(&r) % 1000000u;
+        uint32_t seq0 = kd == VSR_IMU_RATE ? 65535u - (uint32_t)(vt_rng_u64(&r) % 400u)
+                                           : 0xFFFFFFFFu - (uint32_t)(vt_rng_u64(&r) % 400u);
+        sensor se = sensor_make(kd, t0, seq0);
+        vsr_vec3 w = exact_rate(120, -340, 75);
+        unsigned nh = 0;                         /* samples made (index of the next) */
+        for (int step = 0; step < 160; step++) {
+            unsigned x = step < 3 || step >= 157 ? 0u : (unsigned)(vt_rng_u64(&r) % 100u);
+            vsr_imu_sample s;
+            if (x < 50u || x >= 90u) {           /* in order, in real time */
+                s = next_sample(&se, w, P); hist[nh++ % HIST_N] = s;
+                deliver(&se, &s, 50u, false);
+                se.rx_us += P - 200u;
+            } else if (x < 56u) {                /* lost: 1 .. bridge_max + 2 */
+                unsigned k = 1u + (unsigned)(vt_rng_u64(&r) % (c.bridge_max + 2u));
+                for (unsigned i = 0; i < k; i++) { s = next_sample(&se, w, P); hist[nh++ % HIST_N] = s; se.rx_us += P; }
+            } else if (x < 59u) {                /* sensor-invalid */
+                s = next_sample(&se, w, P);
+                if (vt_rng_u64(&r) & 1u) s.flags |= VSR_IMU_F_FAULT; else s.valid = VSR_IMU_VALID_ACCEL;
+                hist[nh++ % HIST_N] = s;
+                deliver(&se, &s, 50u, false);
+                se.rx_us += P - 200u;
+            } else if (x < 66u) {                /* frame-level: broken, repeated, swapped */
+                s = next_sample(&se, w, P); hist[nh++ % HIST_N] = s;
+                vsr_can_frame f[5];
+                size_t n = 1;
+                if (kd == VSR_IMU_DELTA) vsr_can_encode_fd(&se.ids, &s, &f[0]);
+                else n = vsr_can_encode_classic(&se.ids, &s, f);
+                unsigned i = (unsigned)(vt_rng_u64(&r) % n);
+                if (x < 61u) {                   /* broken: missing (classic) or bad CRC */
+                    if (kd == VSR_IMU_DELTA) f[0].data[5] ^= 0x10u;
+                    else { for (size_t j = i; j + 1 < n; j++) f[j] = f[j + 1]; n--; }
+                } else if (x < 64u) {            /* one frame twice */
+                    for (size_t j = n; j > i; j--) f[j] = f[j - 1];
+                    n++;
+                } else if (n > 1) {              /* two adjacent frames swapped */
+                    unsigned j = i + 1u < n ? i : i - 1u;
+                    vsr_can_frame t = f[j]; f[j] = f[j + 1u]; f[j + 1u] = t;
+                }
+                for (size_t j = 0; j < n; j++) (void)vsr_node_push_frame(&N, &f[j], se.rx_us += 50u);
+                drain_out();
+                se.rx_us += P - 200u;
+            } else if (x < 68u) {                /* overtaken by its successor */
+                vsr_imu_sample a = next_sample(&se, w, P), b = next_sample(&se, w, P);
+                hist[nh++ % HIST_N] = a; hist[nh++ % HIST_N] = b;
+                deliver(&se, &b, 50u, false);
+                deliver(&se, &a, 50u, false);
+                se.rx_us += 2u * P - 400u;
+            } else if (x < 74u) {                /* a host pause around or beyond stale_us */
+                unsigned y = (unsigned)(vt_rng_u64(&r) % 3u);
+                uint64_t pause = y == 0 ? stale_wait - 1000u : y == 1 ? stale_wait + 1000u
+                                                                  : stale_wait + vt_rng_u64(&r) % (2u * stale_wait);
+                uint64_t end = se.rx_us + pause;
+                while (se.rx_us + 10000u < end) (void)vsr_node_poll(&N, se.rx_us += 10000u);
+                drain_out();
+                se.rx_us = end;
+                unsigned k = (unsigned)(pause / P);
+                if (k > 40u) k = 40u;
+                bool burst = (vt_rng_u64(&r) & 1u) != 0;
+                for (unsigned i = 0; i < k; i++) {
+                    s = next_sample(&se, w, P); hist[nh++ % HIST_N] = s;
+                    if (burst) deliver(&se, &s, 20u, false);
+                }
+            } else if (x < 82u) {                /* a run of late copies of recent samples */
+                unsigned avail = nh < HIST_N ? nh : HIST_N;
+                unsigned k = 1u + (unsigned)(vt_rng_u64(&r) % 7u);
+                unsigned back_by = 3u + (unsigned)(vt_rng_u64(&r) % (avail > 3u ? avail - 3u : 1u));
+                if (back_by > avail) back_by = avail;
+                unsigned idx = nh - back_by;
+                for (unsigned i = 0; i < k && idx < nh; i++) {
+                    deliver(&se, &hist[idx % HIST_N], 20u, false);
+                    idx += 1u + (unsigned)(vt_rng_u64(&r) % 2u);
+                }
+            } else {                             /* a poll later than the next frames' times */
+                uint64_t now = se.rx_us + vt_rng_u64(&r) % (2u * stale_wait);
+                (void)vsr_node_poll(&N, now);
+                drain_out();
+                if (vt_rng_u64(&r) & 1u) se.rx_us = now;
+            }
+        }
+        (void)vsr_node_poll(&N, se.rx_us + 1000000u);
+        drain_out();
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        /* Seqs 0 .. nh - 1 of this stream; the first and last arrived in order. */
+        bool ok = books_balance(0u, (uint64_t)nh - 1u, 0);
+        ok &= VT_CHECK(RECOUNTS == h->resyncs && NONFINITE == 0 && h->numeric_faults == 0 && h->output_overruns == 0);
+        ok &= VT_CHECK(LAST.seq == (kd == VSR_IMU_RATE ? seq0 + nh - 1u : (uint32_t)(seq0 + nh - 1u)));
+        if (!ok) { runs_bad++; printf("    run %d (kind %d, period %lu us%s)\n", run, (int)kd, (unsigned long)P, (run & 2) ? "" : " learned"); }
+        samples += nh;
+        back += h->time_backwards; stale += h->stale_events; wraps += h->time_wraps; longg += h->gaps_long;
+        invalid += h->samples_invalid;
+        resyncs += h->resyncs;
+        recounted += RECOUNTED;
+    }
+    VT_CHECK(runs_bad == 0);
+    /* The mix did what it says. */
+    VT_CHECK(back > 100u && stale > 20u && wraps >= 6u && longg > 20u && invalid > 20u);
+    vt_measure("stall_property_samples", (double)samples, "samples");
+    vt_measure("stall_property_quiet_resyncs", (double)resyncs, "resyncs");
+    vt_measure("stall_property_recounted", (double)recounted, "seqs");
+}
+
 /* ---- API corners --------------------------------------------------------- */
 
 static void api_corners(void)
@@ -631,5 +1015,11 @@ void suite_node(void)
     reorder_interleave();
     accounting_under_faults();
     garbage();
+    late_copies_after_stall();
+    quiet_copies_taken_as_restart();
+    bogus_jump_books();
+    invalid_repeated_and_reordered();
+    sensor_restart();
+    stall_property();
     api_corners();
 }
