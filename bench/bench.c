@@ -27,6 +27,8 @@
 #include "versor/interp.h"
 #include "versor/att.h"
 #include "versor/cycles.h"
+#include "versor/can_imu.h"
+#include "versor/node.h"
 
 #ifdef BENCH_TRACE
 #define BENCH_N 8
@@ -236,6 +238,68 @@ KIND(avf, void, (vsr_att *s, vsr_vec3 w, float dt), (&att, v1[i], 1e-3f), , (voi
 KIND(avd, void, (vsr_att *s, vsr_vec3 d, float dt), (&att, dth[i], 1e-3f), , (void)s; (void)d; (void)dt;)
 KIND(a_q, vsr_quat, (const vsr_att *s), (&att), oq[i] =, (void)s; return q1[0];)
 
+/* ---- the node: one IMU sample's frames per call, the stream continuing ----
+ * Each call encodes the next sample (seq and time one period on) and pushes
+ * its frames (classic: TIME, GYRO, ACCEL; FD: one frame); the baseline encodes
+ * the same and pushes them into an empty function, so call - base is
+ * vsr_node_push_frame's cost per sample. Records are not popped: the full
+ * queue's overrun path (three instructions) replaces the pop. */
+#define NODE_PERIOD_US 1000u
+static vsr_node nd;
+static vsr_imu_kind node_kind;
+static uint32_t node_k;
+static size_t base_node(vsr_node *n, const vsr_can_frame *f, uint64_t rx) { (void)n; (void)f; (void)rx; return 0; }
+static size_t (*volatile fp_node)(vsr_node *, const vsr_can_frame *, uint64_t);
+static void set_node(int b) { fp_node = b ? base_node : vsr_node_push_frame; }
+static size_t node_sample(const vsr_can_ids *ids, vsr_can_frame *f, uint64_t *rx)
+{
+    vsr_imu_sample s = vsr_imu_sample_default(node_kind);
+    unsigned i = node_k % BENCH_N;
+    s.seq = node_k;
+    s.time_us = (uint64_t)(node_k + 1u) * NODE_PERIOD_US;
+    *rx = s.time_us;
+    node_k++;
+    if (node_kind == VSR_IMU_RATE) {
+        s.counter = (uint8_t)(s.seq % 15u);
+        s.gyro_b = v1[i];                                  /* up to 1 rad/s */
+        s.accel_b = vsr_vec3_make(0.0f, 0.0f, -9.81f);
+        return vsr_can_encode_classic(ids, &s, f);
+    }
+    s.counter = (uint8_t)s.seq;
+    s.dtheta_b = dth[i];                                   /* up to 2 rad/s at 1 kHz */
+    s.dvel_b = vsr_vec3_make(0.0f, 0.0f, -9.81e-3f);
+    vsr_can_encode_fd(ids, &s, f);
+    return 1;
+}
+static void call_node(void)
+{
+    size_t (*g)(vsr_node *, const vsr_can_frame *, uint64_t) = fp_node;
+    vsr_can_ids ids = vsr_can_ids_default();
+    LOOP {
+        vsr_can_frame f[VSR_CAN_CLASSIC_MAX_FRAMES];
+        uint64_t rx;
+        size_t nf = node_sample(&ids, f, &rx);
+        for (size_t j = 0; j < nf; j++) g(&nd, &f[j], rx);
+    }
+}
+/* A node past its start-up (period learnt, INVALID cleared) on each encoding. */
+static void node_start(vsr_imu_kind kind)
+{
+    node_kind = kind;
+    node_k = 0;
+    vsr_node_config cfg = vsr_node_config_default(kind);
+    vsr_node_init(&nd, &cfg);
+    vsr_can_ids ids = vsr_can_ids_default();
+    for (unsigned j = 0; j < 64; j++) {
+        vsr_can_frame f[VSR_CAN_CLASSIC_MAX_FRAMES];
+        uint64_t rx;
+        size_t nf = node_sample(&ids, f, &rx);
+        for (size_t m = 0; m < nf; m++) vsr_node_push_frame(&nd, &f[m], rx);
+    }
+}
+static void node_classic(void) { node_start(VSR_IMU_RATE); }
+static void node_fd(void) { node_start(VSR_IMU_DELTA); }
+
 /* One row per routine: the inlined loops (may be absent), the pointer kind. */
 struct routine {
     const char *name;
@@ -244,6 +308,7 @@ struct routine {
     void (*call)(void);
     const char *kind;                /* the signature: names base_<kind>, the empty baseline */
     int method;                      /* vsr_att method, -1 otherwise */
+    void (*prep)(void);              /* a stream row's start (the node), or NULL */
 };
 
 #define SET(kind, fn) static void set_##fn(int b) { fp_##kind = b ? base_##kind : fn; }
@@ -258,8 +323,9 @@ SET(qqf_q, vsr_quat_slerp) SET(qqf_q, vsr_quat_nlerp) SET(mv_v, vsr_mat3_mul_vec
 SET(v_f, vsr_vec3_norm) SET(vv_v, vsr_vec3_cross)
 SET(av, vsr_att_add_dtheta) SET(avf, vsr_att_add_rate) SET(avd, vsr_att_add_dtheta_dt) SET(a_q, vsr_att_get)
 
-#define ROW(name, thr, lat, fn, kind) { name, thr, lat, set_##fn, call_##kind, #kind, -1 }
-#define ATT(name, fn, kind, method) { name, 0, 0, set_##fn, call_##kind, #kind, method }
+#define ROW(name, thr, lat, fn, kind) { name, thr, lat, set_##fn, call_##kind, #kind, -1, 0 }
+#define ATT(name, fn, kind, method) { name, 0, 0, set_##fn, call_##kind, #kind, method, 0 }
+#define NODE(name, kind) { name, 0, 0, set_node, call_node, "node", -1, kind }
 static const struct routine routines[] = {
     ROW("quat_mul", thr_quat_mul, lat_quat_mul, vsr_quat_mul, qq_q),
     ROW("quat_ldiv", thr_quat_ldiv, lat_quat_ldiv, vsr_quat_ldiv, qq_q),
@@ -302,6 +368,8 @@ static const struct routine routines[] = {
     ATT("att_rate_rk4", vsr_att_add_rate, avf, VSR_ATT_RK4),
     ATT("att_rate_coning2", vsr_att_add_rate, avf, VSR_ATT_CONING2),
     ATT("att_rate_coning3", vsr_att_add_rate, avf, VSR_ATT_CONING3),
+    NODE("node_classic_sample", node_classic),
+    NODE("node_fd_sample", node_fd),
 };
 #define NROUTINES (sizeof routines / sizeof routines[0])
 
@@ -353,13 +421,14 @@ int main(void)
      * bench_row_done() and listed first so the trace can be attributed. */
     for (unsigned k = 0; k < NROUTINES; k++)
         printf("trace %u %s %u\n", k, routines[k].name,
-               routines[k].method >= 0 ? (unsigned)(TRACE_ATT_BLOCKS * BENCH_N) : (unsigned)BENCH_N);
+               routines[k].method >= 0 || routines[k].prep ? (unsigned)(TRACE_ATT_BLOCKS * BENCH_N) : (unsigned)BENCH_N);
     for (unsigned k = 0; k < NROUTINES; k++) {
         const struct routine *r = &routines[k];
         if (r->method >= 0) att_prepare(r);
+        if (r->prep) r->prep();
         r->set(0);
         bench_row_done();
-        for (int b = 0; b < (r->method >= 0 ? TRACE_ATT_BLOCKS : 1); b++) r->call();
+        for (int b = 0; b < (r->method >= 0 || r->prep ? TRACE_ATT_BLOCKS : 1); b++) r->call();
     }
     bench_row_done();
     return checksum() != checksum();         /* keeps the outputs live */
@@ -380,8 +449,14 @@ int main(void)
         if (r->thr) report(r->name, "thr", r->thr);
         if (r->lat) report(r->name, "lat", r->lat);
         if (r->method >= 0) att_prepare(r);
+        if (r->prep) r->prep();
         r->set(0);
         report(r->name, "call", r->call);
+        if (r->prep) {               /* the stream was the normal path: every sample taken, healthy */
+            const vsr_node_health *h = vsr_node_get_health(&nd);
+            printf("node %s samples_ok %lu of %lu lost %lu status %s\n", r->name, (unsigned long)h->samples_ok,
+                   (unsigned long)node_k, (unsigned long)h->samples_lost, vsr_node_status_name(vsr_node_get_status(&nd)));
+        }
         r->set(1);
         report(r->name, "base", r->call);
         printf("kind %s %s\n", r->name, r->kind);

@@ -26,6 +26,7 @@ cg_rows() {
           if (row ~ /^att_dtheta_dt/) return "vsr_att_add_dtheta_dt"
           if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
           if (row ~ /^att_rate/) return "vsr_att_add_rate"
+          if (row ~ /^node_/) return "vsr_node_push_frame"
           return "vsr_" row
         }
         function name_of(s,   id, n) {   # "(12) vsr_quat_mul" or "(12)"
@@ -40,7 +41,7 @@ cg_rows() {
         /^cfn=/ { callee = name_of(substr($0, 5)); next }
         /^fn=/  { name_of(substr($0, 4)); next }
         /^calls=/ { split(substr($0, 7), c, " "); ncalls = c[1]; getline; if (callee == want) { n += ncalls; ir += $2 }; next }
-        END { if (n > 0) printf "cg\t%s\t%.1f\n", row, ir / n }' "$f"
+        END { if (n > 0) printf "cg\t%s\t%.1f\n", row, ir / n * (row ~ /^node_classic/ ? 3 : 1) }' "$f"
     fi
     k=$((k + 1))
   done < <(gawk '$1 == "kind" { print $2 }' "$D/host.txt")
@@ -53,8 +54,13 @@ mca_rows() {
   mkdir -p "$D/mca"
   rm -f "$D"/mca/*.s "$D"/mca/*.out "$D"/mca/*.err "$D"/mca/sums
   gawk -v dir="$D/mca" '
-    FILENAME ~ /trace\.txt$/ { if ($1 == "trace") stream[$2 + 1] = ($3 ~ /^att_/); next }
-    FILENAME ~ /trace\.sym$/ { if ($2 ~ /^[Tt]$/) { a = sprintf("%08x", strtonum("0x" $1)); entry[a] = 1; if ($3 == "bench_row_done") marker = a }; next }
+    # A node row counts only vsr_node_push_frame (its loop also calls the
+    # encoder), per sample: its stream over the samples the row sent.
+    FILENAME ~ /trace\.txt$/ {
+      if ($1 == "trace") { stream[$2 + 1] = ($3 ~ /^(att|node)_/); if ($3 ~ /^node_/) { only[$2 + 1] = "vsr_node_push_frame"; per[$2 + 1] = $4 } }
+      next
+    }
+    FILENAME ~ /trace\.sym$/ { if ($2 ~ /^[Tt]$/) { a = sprintf("%08x", strtonum("0x" $1)); entry[a] = 1; addr[$3] = a; if ($3 == "bench_row_done") marker = a }; next }
     FILENAME ~ /trace\.dis$/ {
       if (match($0, /^ +[0-9a-f]+:\t/)) {
         a = substr($0, RSTART, RLENGTH - 2); gsub(/ /, "", a); a = sprintf("%08x", strtonum("0x" a))
@@ -67,7 +73,7 @@ mca_rows() {
       split($4, f, "/"); pc = f[2]; s = $NF
       if (pc == marker) { g++; seg = 0; prevcall = 0; next }
       incall = (s ~ /^call_/)
-      if (!seg && prevcall && !incall && (pc in entry) && g > 0) {
+      if (!seg && prevcall && !incall && (pc in entry) && g > 0 && (!(g in only) || pc == addr[only[g]])) {
         seg = 1; calls[g]++
         out = dir "/" (g - 1) "." (stream[g] ? 0 : calls[g]) ".s"
       }
@@ -89,12 +95,15 @@ mca_rows() {
       # same instructions as pop/push of one register.
       if (match(t, /^ldr(\.w)?\t[a-z0-9]+, \[sp\], #4$/)) { split(t, v, /[\t,]/); t = "pop\t{" v[2] "}" }
       if (match(t, /^str(\.w)?\t[a-z0-9]+, \[sp, #-4\]!$/)) { split(t, v, /[\t,]/); t = "push\t{" v[2] "}" }
+      # ... and on any .w load or store with writeback (memcpy loops): the same
+      # instruction without the width suffix parses.
+      if (t ~ /^(ldr|str)[bhd]?\.w\t.*(\]!|\], #-?[0-9]+)$/) sub(/\.w\t/, "\t", t)
       # A call is "not modelled, 100 cycles" in llvm-mca: count it as the
       # branch it is (the link register write is free on the M4).
       sub(/^bl\t/, "b\t", t); sub(/^blx\t/, "bx\t", t)
       return "\t" t
     }
-    END { for (k in calls) printf "tr\t%d\t%d\t%d\n", k - 1, calls[k], n[k] }
+    END { for (k in calls) printf "tr\t%d\t%d\t%d\n", k - 1, (k in per) ? per[k] : calls[k], n[k] }
   ' "$D/trace.txt" "$D/trace.sym" "$D/trace.dis" "$D/trace.log" > "$D/mca/trace.tsv"
   local k calls ins f sum c
   for f in "$D"/mca/*.s; do echo ".Lend:" >> "$f"; done
@@ -102,6 +111,22 @@ mca_rows() {
   md5sum "$D"/mca/*.s > "$D/mca/sums"
   gawk '!seen[$1]++ { print $2 }' "$D/mca/sums" | xargs -P 2 -I{} sh -c \
     '"$0" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$1" > "$1.out" 2> "$1.err"' "$MCA" {} || true
+  # llvm-mc 14 rejects a few of objdump's spellings (sbcs.w/adc.w/mul.w with an
+  # immediate or three registers, str.w with a negative offset, ldrb.w with
+  # writeback): where a stream failed, those lines lose the .w (the same
+  # instruction; the model does not look at the encoding width) and it runs
+  # again in unified syntax.
+  local e
+  for e in "$D"/mca/*.s.err; do
+    [ -s "$e" ] && grep -q ': error:' "$e" || continue
+    f=${e%.err}
+    gawk -F: '/: error:/ { print $2 }' "$e" | sort -u > "$f.bad"
+    gawk 'NR == FNR { bad[$1] = 1; next }
+          FNR == 1 { print "\t.syntax unified" }
+          (FNR in bad) { sub(/\.w\t/, "\t") } { print }' "$f.bad" "$f" > "$f.fix"
+    mv "$f.fix" "$f"; rm -f "$f.bad"
+    "$MCA" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$f" > "$f.out" 2> "$e" || true
+  done
   gawk '{ if ($1 in first) print first[$1], $2; else first[$1] = $2 }' "$D/mca/sums" |
     while read -r a b; do cp "$a.out" "$b.out"; done
   # A stack frame opened and closed without a single stack access (gcc 12 leaves
@@ -184,6 +209,7 @@ TXT
     if (row ~ /^att_dtheta_dt/) return "vsr_att_add_dtheta_dt"
     if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
     if (row ~ /^att_rate/) return "vsr_att_add_rate"
+    if (row ~ /^node_/) return "vsr_node_push_frame"
     return "vsr_" row
   }
   # host/m4f lines are space separated inside field 1
@@ -205,7 +231,7 @@ TXT
   function f1(x) { return x == "" ? "-" : sprintf("%.1f", x) }
   function m4_ins(r) {   # exact executed instructions per call, icount, call - base + the baseline own
     if (!(("m4f", r, "call") in v) || !(kind[r] in bins) || ipt == 0) return ""
-    return (v["m4f", r, "call"] - v["m4f", r, "base"]) * ipt + bins[kind[r]]
+    return (v["m4f", r, "call"] - v["m4f", r, "base"]) * ipt + bins[kind[r]] * (r ~ /^node_classic/ ? 3 : 1)
   }
   function m4_cyc(r) { return (r in tcalls) && tcyc[r] != "?" && tcalls[r] > 0 ? tcyc[r] / tcalls[r] : "" }
   END {
@@ -218,7 +244,8 @@ TXT
     for (i = 1; i <= nr; i++) {
       r = rows[i]; s = sym(r)
       printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", r,
-        f1(v["host", r, "thr"]), f1(v["host", r, "lat"]), f1(v["host", r, "call"]),
+        f1(v["host", r, "thr"]), f1(v["host", r, "lat"]),
+        f1(r ~ /^node_/ ? v["host", r, "call"] - v["host", r, "base"] : v["host", r, "call"]),
         (r in cg) ? cg[r] : "-", (s in bytes) ? bytes[s] : "-", f1(m4_ins(r)), f1(m4_cyc(r))
     }
     print "\n## Cortex-M4F targets (gcc -O2 -ffp-contract=fast -fno-math-errno)\n"
@@ -252,6 +279,11 @@ TXT
     print "  back-to-back stream, per sample. Calls are modelled as the branches they are (llvm-mca would"
     print "  charge 100 cycles). A static model: no flash wait states, no branch-taken refill, so a board"
     print "  can be slower; DWT CYCCNT on a board is the truth (the same bench.c prints it there)."
+    print "- **node_classic_sample, node_fd_sample**: vsr_node_push_frame on one IMU sample'"'"'s frames (classic:"
+    print "  TIME, GYRO, ACCEL; FD: one frame), a 1 kHz stream continuing from call to call, the node past its"
+    print "  start-up on CONING2; the loop encodes each sample, and the baseline encodes the same and pushes"
+    print "  into an empty function, so every column is per sample net of the encoding (host call: call - base)."
+    print "  The records are not popped (the full queue drops its oldest: three instructions)."
     print "  The first four inputs have their largest component in w, x, y and z in turn, so the 8 calls"
     print "  take every branch of Shepperd'"'"'s pivot. **worst call**: the slowest of the 8; a target is met only"
     print "  when the mean and every call are within it."

@@ -20,9 +20,9 @@ static uint8_t ref_crc8(const uint8_t *p, size_t n, unsigned init, unsigned xoro
     return (uint8_t)(reg ^ xorout);
 }
 
-static uint16_t ref_crc16(const uint8_t *p, size_t n)
+static uint16_t ref_crc16(const uint8_t *p, size_t n, unsigned init)
 {
-    unsigned reg = 0xFFFFu;
+    unsigned reg = init;
     for (size_t i = 0; i < n; i++)
         for (int b = 7; b >= 0; b--) {
             unsigned in = (p[i] >> b) & 1u, top = (reg >> 15) & 1u;
@@ -74,7 +74,7 @@ static void incremental_and_reference(void)
         uint8_t c8 = vsr_crc8h2f(buf, n);
         uint16_t c16 = vsr_crc16_ccitt(buf, n);
         if (c8 != ref_crc8(buf, n, 0xFF, 0xFF)) bad8++;
-        if (c16 != ref_crc16(buf, n)) bad16++;
+        if (c16 != ref_crc16(buf, n, 0xFFFFu)) bad16++;
         /* Every single-bit error is detected by both. */
         if (n > 0) {
             size_t bit = (size_t)(vt_rng_u64(&r) % (n * 8));
@@ -87,8 +87,26 @@ static void incremental_and_reference(void)
     VT_CHECK(flips_missed == 0);
 }
 
+/* One byte from every register value (CRC-16: every high byte, random low
+ * bytes): the byte-at-a-time steps against the bit-at-a-time reference. */
+static void every_register(void)
+{
+    int bad8 = 0, bad16 = 0;
+    vt_rng r = vt_rng_make(0xC5C5);
+    for (unsigned reg = 0; reg < 256u; reg++)
+        for (unsigned b = 0; b < 256u; b++) {
+            uint8_t byte = (uint8_t)b;
+            if (vsr_crc8h2f_update((uint8_t)reg, &byte, 1) != ref_crc8(&byte, 1, reg, 0)) bad8++;
+            unsigned reg16 = (reg << 8) | (unsigned)(vt_rng_u64(&r) & 0xFFu);
+            if (vsr_crc16_ccitt_update((uint16_t)reg16, &byte, 1) != ref_crc16(&byte, 1, reg16)) bad16++;
+        }
+    VT_CHECK(bad8 == 0);
+    VT_CHECK(bad16 == 0);
+}
+
 void suite_crc(void)
 {
     check_values();
     incremental_and_reference();
+    every_register();
 }
