@@ -302,9 +302,19 @@ static void set_front(vsr_node *n, const vsr_imu_sample *s)
     n->front_seq = s->seq;
 }
 
+/* A sample the timeline used (taken, or counted invalid in time order): the
+ * input is live. Repeats, late copies and replays are not: a replay flood, or
+ * a sensor restarted on an old timeline, goes stale after stale_us. */
+static void live(vsr_node *n, uint64_t rx)
+{
+    n->rx_last = rx;
+    n->stale = false;
+}
+
 /* Makes s (received at host time rx) the current sample of the timeline. */
 static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t rx)
 {
+    live(n, rx);
     n->rx_ok = rx;
     n->t_prev = time_unwrap(n, classic, s->time_us);
     n->seq_prev = seq_unwrap(n, classic, s->seq);
@@ -319,8 +329,6 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
 {
     bool classic = n->cfg.can.kind == VSR_IMU_RATE;
     n->h.samples_in++;
-    n->rx_last = rx;
-    n->stale = false;
     if (s->has_mag && (s->valid & VSR_IMU_VALID_MAG)) { n->has_mag = true; n->mag_b = s->mag_b; n->mag_seq = s->seq; }
     bool ok_input = usable(s);
     vsr_vec3 zero = vsr_vec3_make(0.0f, 0.0f, 0.0f);
@@ -342,6 +350,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
         }
         n->h.samples_invalid++;
         if (ahead) books_take(n, q);
+        live(n, rx);
         set_front(n, s);
         mark_degraded(n);
         settle_status(n, false);

@@ -822,8 +822,44 @@ static void sensor_restart(void)
         VT_CHECK(h->resyncs == 1 && LAST.seq == (uint32_t)(k - 1) && LAST.status == VSR_NODE_INVALID);
         VT_CHECK(LAST.rx_time_us > rx_ok + 50000u && LAST.rx_time_us < rx_ok + 50000u + 6000u);
         VT_CHECK(h->time_backwards == (uint32_t)(k - 1));
+        VT_CHECK(h->stale_events == 1);      /* rejected samples are not live input */
         for (int i = 0; i < 20; i++) send(&se, w, 1000u);
         VT_CHECK(LAST.status == VSR_NODE_VALID && LAST.integrated && h->resyncs == 1);
+    }
+}
+
+/* The sender dies and a gateway keeps repeating its last sample every
+ * millisecond, each time under the next frame counter (so the assembler
+ * passes it on): the repeats are dropped (dup_samples) and are not live
+ * input, so the node
+ * goes stale (INVALID) stale_us after the last sample it used, as on a
+ * silent bus, instead of reporting VALID over a frozen attitude. */
+static void replay_flood_goes_stale(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_node_config c = vsr_node_config_default(kd);
+        c.period_us = 1000;
+        reset(&c);
+        sensor se = sensor_make(kd, 500000u, 300);
+        vsr_vec3 w = exact_rate(5, 0, -5);
+        vsr_imu_sample last = send(&se, w, 1000u);
+        for (int k = 0; k < 39; k++) last = send(&se, w, 1000u);
+        const vsr_node_health *h = vsr_node_get_health(&N);
+        VT_CHECK(vsr_node_get_status(&N) == VSR_NODE_VALID && h->stale_events == 0);
+        uint64_t rx_used = LAST.rx_time_us;
+        vsr_node_status at40 = VSR_NODE_VALID, at60 = VSR_NODE_VALID;
+        for (int k = 1; k <= 200; k++) {
+            last.counter = se.counter;
+            se.counter = vsr_can_counter_next(kd, se.counter);
+            push_frames(&se, &last);
+            uint64_t quiet = se.rx_us - rx_used;
+            if (quiet > 38000u && quiet < 42000u) at40 = vsr_node_get_status(&N);
+            if (quiet > 58000u && quiet < 62000u) at60 = vsr_node_get_status(&N);
+        }
+        VT_CHECK(at40 == VSR_NODE_VALID && at60 == VSR_NODE_INVALID);
+        VT_CHECK(h->stale_events == 1 && h->dup_samples == 200u && h->resyncs == 0 && h->samples_ok == 40u);
+        VT_CHECK(vsr_node_get_status(&N) == VSR_NODE_INVALID);
     }
 }
 
@@ -1020,6 +1056,7 @@ void suite_node(void)
     bogus_jump_books();
     invalid_repeated_and_reordered();
     sensor_restart();
+    replay_flood_goes_stale();
     stall_property();
     api_corners();
 }

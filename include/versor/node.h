@@ -54,7 +54,9 @@ typedef struct {
                                  = automatic: 100 ms while the period is unknown, then
                                  only the bridge_max rule. Also bounds the spacing
                                  within a resync run (automatic: bridge_max + 2 periods) */
-    uint32_t stale_us;        /* no sample for this long (host time) = stale; 0 (default)
+    uint32_t stale_us;        /* no sample used for this long (host time) = stale: taken, or
+                                 counted invalid in time order (repeats, late copies and
+                                 replays do not count); 0 (default)
                                  = automatic: max(50 ms, 4 (bridge_max + 1) periods).
                                  Also the quiet time before old samples may resync */
 } vsr_node_config;
