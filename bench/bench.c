@@ -282,7 +282,9 @@ static void call_node(void)
         for (size_t j = 0; j < nf; j++) g(&nd, &f[j], rx);
     }
 }
-/* A node past its start-up (period learnt, INVALID cleared) on each encoding. */
+/* A node past its start-up (period learnt, INVALID cleared) on each encoding.
+ * Its own loop, not call_node: the trace attributes every push made from a
+ * call_ function to the row being traced, and this runs before the row. */
 static void node_start(vsr_imu_kind kind)
 {
     node_kind = kind;

@@ -15,20 +15,26 @@ set -euo pipefail
 D=$1
 MCA=${MCA:-llvm-mca-14}
 
+# The library function a row times, and how many of its calls make one of the
+# row's calls (a classic node sample: the TIME, GYRO and ACCEL frames).
+ROW_AWK='
+  function sym(row) {
+    if (row ~ /^att_dtheta_dt/) return "vsr_att_add_dtheta_dt"
+    if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
+    if (row ~ /^att_rate/) return "vsr_att_add_rate"
+    if (row ~ /^node_/) return "vsr_node_push_frame"
+    return "vsr_" row
+  }
+  function per_call(row) { return row ~ /^node_classic/ ? 3 : 1 }
+'
+
 # ---- callgrind: inclusive instructions per call of each row's routine ----
 cg_rows() {
   local k=0 name f
   while read -r name; do
     f="$D/cg/cg.out.$((k + 2))"
     if [ -f "$f" ]; then
-      gawk -v row="$name" '
-        function sym(row) {
-          if (row ~ /^att_dtheta_dt/) return "vsr_att_add_dtheta_dt"
-          if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
-          if (row ~ /^att_rate/) return "vsr_att_add_rate"
-          if (row ~ /^node_/) return "vsr_node_push_frame"
-          return "vsr_" row
-        }
+      gawk -v row="$name" "$ROW_AWK"'
         function name_of(s,   id, n) {   # "(12) vsr_quat_mul" or "(12)"
           if (match(s, /^\([0-9]+\)/)) {
             id = substr(s, 2, RLENGTH - 2); n = substr(s, RLENGTH + 2)
@@ -41,7 +47,7 @@ cg_rows() {
         /^cfn=/ { callee = name_of(substr($0, 5)); next }
         /^fn=/  { name_of(substr($0, 4)); next }
         /^calls=/ { split(substr($0, 7), c, " "); ncalls = c[1]; getline; if (callee == want) { n += ncalls; ir += $2 }; next }
-        END { if (n > 0) printf "cg\t%s\t%.1f\n", row, ir / n * (row ~ /^node_classic/ ? 3 : 1) }' "$f"
+        END { if (n > 0) printf "cg\t%s\t%.1f\n", row, ir / n * per_call(row) }' "$f"
     fi
     k=$((k + 1))
   done < <(gawk '$1 == "kind" { print $2 }' "$D/host.txt")
@@ -53,11 +59,11 @@ cg_rows() {
 mca_rows() {
   mkdir -p "$D/mca"
   rm -f "$D"/mca/*.s "$D"/mca/*.out "$D"/mca/*.err "$D"/mca/sums
-  gawk -v dir="$D/mca" '
+  gawk -v dir="$D/mca" "$ROW_AWK"'
     # A node row counts only vsr_node_push_frame (its loop also calls the
     # encoder), per sample: its stream over the samples the row sent.
     FILENAME ~ /trace\.txt$/ {
-      if ($1 == "trace") { stream[$2 + 1] = ($3 ~ /^(att|node)_/); if ($3 ~ /^node_/) { only[$2 + 1] = "vsr_node_push_frame"; per[$2 + 1] = $4 } }
+      if ($1 == "trace") { stream[$2 + 1] = ($3 ~ /^(att|node)_/); if ($3 ~ /^node_/) { only[$2 + 1] = sym($3); per[$2 + 1] = $4 } }
       next
     }
     FILENAME ~ /trace\.sym$/ { if ($2 ~ /^[Tt]$/) { a = sprintf("%08x", strtonum("0x" $1)); entry[a] = 1; addr[$3] = a; if ($3 == "bench_row_done") marker = a }; next }
@@ -95,9 +101,11 @@ mca_rows() {
       # same instructions as pop/push of one register.
       if (match(t, /^ldr(\.w)?\t[a-z0-9]+, \[sp\], #4$/)) { split(t, v, /[\t,]/); t = "pop\t{" v[2] "}" }
       if (match(t, /^str(\.w)?\t[a-z0-9]+, \[sp, #-4\]!$/)) { split(t, v, /[\t,]/); t = "push\t{" v[2] "}" }
-      # ... and on any .w load or store with writeback (memcpy loops): the same
-      # instruction without the width suffix parses.
-      if (t ~ /^(ldr|str)[bhd]?\.w\t.*(\]!|\], #-?[0-9]+)$/) sub(/\.w\t/, "\t", t)
+      # llvm-mc 14 rejects or crashes on several of objdump'"'"'s .w spellings
+      # (sbcs.w/adc.w/mul.w, str.w with a negative offset, loads and stores
+      # with writeback): the width suffix goes, the instruction and its
+      # scheduling class stay (the model does not look at the encoding width).
+      sub(/\.w\t/, "\t", t)
       # A call is "not modelled, 100 cycles" in llvm-mca: count it as the
       # branch it is (the link register write is free on the M4).
       sub(/^bl\t/, "b\t", t); sub(/^blx\t/, "bx\t", t)
@@ -111,22 +119,6 @@ mca_rows() {
   md5sum "$D"/mca/*.s > "$D/mca/sums"
   gawk '!seen[$1]++ { print $2 }' "$D/mca/sums" | xargs -P 2 -I{} sh -c \
     '"$0" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$1" > "$1.out" 2> "$1.err"' "$MCA" {} || true
-  # llvm-mc 14 rejects a few of objdump's spellings (sbcs.w/adc.w/mul.w with an
-  # immediate or three registers, str.w with a negative offset, ldrb.w with
-  # writeback): where a stream failed, those lines lose the .w (the same
-  # instruction; the model does not look at the encoding width) and it runs
-  # again in unified syntax.
-  local e
-  for e in "$D"/mca/*.s.err; do
-    [ -s "$e" ] && grep -q ': error:' "$e" || continue
-    f=${e%.err}
-    gawk -F: '/: error:/ { print $2 }' "$e" | sort -u > "$f.bad"
-    gawk 'NR == FNR { bad[$1] = 1; next }
-          FNR == 1 { print "\t.syntax unified" }
-          (FNR in bad) { sub(/\.w\t/, "\t") } { print }' "$f.bad" "$f" > "$f.fix"
-    mv "$f.fix" "$f"; rm -f "$f.bad"
-    "$MCA" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$f" > "$f.out" 2> "$e" || true
-  done
   gawk '{ if ($1 in first) print first[$1], $2; else first[$1] = $2 }' "$D/mca/sums" |
     while read -r a b; do cp "$a.out" "$b.out"; done
   # A stack frame opened and closed without a single stack access (gcc 12 leaves
@@ -204,14 +196,7 @@ TXT
   # The target unit run's measured normalise error, when make test-target has run.
   [ -f "${UNIT_LOG:-}" ] && gawk '$1 == "measure" && $2 == "quat" && $3 == "normalize_unit_err" { printf "unit\tquat_normalize\t%s\n", $4 }' "$UNIT_LOG"
   true
-} | gawk -F'\t' '
-  function sym(row) {
-    if (row ~ /^att_dtheta_dt/) return "vsr_att_add_dtheta_dt"
-    if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
-    if (row ~ /^att_rate/) return "vsr_att_add_rate"
-    if (row ~ /^node_/) return "vsr_node_push_frame"
-    return "vsr_" row
-  }
+} | gawk -F'\t' "$ROW_AWK"'
   # host/m4f lines are space separated inside field 1
   $1 ~ /^(host|m4f) / {
     split($1, w, " "); p = w[1]
@@ -231,7 +216,7 @@ TXT
   function f1(x) { return x == "" ? "-" : sprintf("%.1f", x) }
   function m4_ins(r) {   # exact executed instructions per call, icount, call - base + the baseline own
     if (!(("m4f", r, "call") in v) || !(kind[r] in bins) || ipt == 0) return ""
-    return (v["m4f", r, "call"] - v["m4f", r, "base"]) * ipt + bins[kind[r]] * (r ~ /^node_classic/ ? 3 : 1)
+    return (v["m4f", r, "call"] - v["m4f", r, "base"]) * ipt + bins[kind[r]] * per_call(r)
   }
   function m4_cyc(r) { return (r in tcalls) && tcyc[r] != "?" && tcalls[r] > 0 ? tcyc[r] / tcalls[r] : "" }
   END {

@@ -71,6 +71,15 @@ static sensor sensor_make(vsr_imu_kind kind, uint64_t t0, uint32_t seq0)
     return s;
 }
 
+/* A node reset to the defaults of kind with a 1 kHz period, and its sensor. */
+static sensor start_1khz(vsr_imu_kind kind, uint64_t t0, uint32_t seq0)
+{
+    vsr_node_config c = vsr_node_config_default(kind);
+    c.period_us = 1000;
+    reset(&c);
+    return sensor_make(kind, t0, seq0);
+}
+
 /* The next sample: rate w_b (rad/s) for classic, w_b * h for FD, h = dt_us. */
 static vsr_imu_sample next_sample(sensor *se, vsr_vec3 w_b, uint32_t dt_us)
 {
@@ -296,10 +305,7 @@ static void classic_time_wrap(void)
 
 static void duplicates_and_backwards(void)
 {
-    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
-    c.period_us = 1000;
-    reset(&c);
-    sensor se = sensor_make(VSR_IMU_RATE, 10000u, 0);
+    sensor se = start_1khz(VSR_IMU_RATE, 10000u, 0);
     vsr_vec3 w = exact_rate(100, 0, 0);
     for (int k = 0; k < 30; k++) send(&se, w, 1000u);
     const vsr_node_health *h = vsr_node_get_health(&N);
@@ -337,10 +343,7 @@ static void resync_after_bogus_jump(void)
 {
     for (int kind = 0; kind < 2; kind++) {
         vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
-        vsr_node_config c = vsr_node_config_default(kd);
-        c.period_us = 1000;
-        reset(&c);
-        sensor se = sensor_make(kd, 3000000u, 10);
+        sensor se = start_1khz(kd, 3000000u, 10);
         vsr_vec3 w = exact_rate(0, 0, 200);
         for (int k = 0; k < 30; k++) send(&se, w, 1000u);
         vsr_imu_sample j = next_sample(&se, w, 1000u);
@@ -365,10 +368,7 @@ static void resync_after_bogus_jump(void)
 
 static void stale_invalid_clipped(void)
 {
-    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
-    c.period_us = 1000;
-    reset(&c);
-    sensor se = sensor_make(VSR_IMU_RATE, 0, 0);
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
     vsr_vec3 w = exact_rate(10, 20, 30);
     for (int k = 0; k < 30; k++) send(&se, w, 1000u);
     const vsr_node_health *h = vsr_node_get_health(&N);
@@ -710,10 +710,7 @@ static void quiet_copies_taken_as_restart(void)
 {
     for (int kind = 0; kind < 2; kind++) {
         vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
-        vsr_node_config c = vsr_node_config_default(kd);
-        c.period_us = 1000;
-        reset(&c);
-        sensor se = sensor_make(kd, 3000000u, 2000);
+        sensor se = start_1khz(kd, 3000000u, 2000);
         vsr_vec3 w = exact_rate(10, -20, 30);
         static vsr_imu_sample sent[40];
         for (int k = 0; k < 40; k++) { sent[k] = next_sample(&se, w, 1000u); deliver(&se, &sent[k], 50u, false); se.rx_us += 850u; }
@@ -737,10 +734,7 @@ static void bogus_jump_books(void)
 {
     for (int kind = 0; kind < 2; kind++) {
         vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
-        vsr_node_config c = vsr_node_config_default(kd);
-        c.period_us = 1000;
-        reset(&c);
-        sensor se = sensor_make(kd, 9000000u, 65500);   /* classic: seq wraps in the run */
+        sensor se = start_1khz(kd, 9000000u, 65500);   /* classic: seq wraps in the run */
         vsr_vec3 w = exact_rate(0, 50, 0);
         for (int k = 0; k < 30; k++) send(&se, w, 1000u);
         vsr_imu_sample j = next_sample(&se, w, 1000u);
@@ -763,10 +757,7 @@ static void invalid_repeated_and_reordered(void)
 {
     for (int kind = 0; kind < 2; kind++) {
         vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
-        vsr_node_config c = vsr_node_config_default(kd);
-        c.period_us = 1000;
-        reset(&c);
-        sensor se = sensor_make(kd, 100000u, 40);
+        sensor se = start_1khz(kd, 100000u, 40);
         vsr_vec3 w = exact_rate(-30, 0, 60);
         for (int k = 0; k < 30; k++) send(&se, w, 1000u);
         const vsr_node_health *h = vsr_node_get_health(&N);
@@ -808,10 +799,7 @@ static void sensor_restart(void)
 {
     for (int kind = 0; kind < 2; kind++) {
         vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
-        vsr_node_config c = vsr_node_config_default(kd);
-        c.period_us = 1000;
-        reset(&c);
-        sensor se = sensor_make(kd, 8000000u, 1000);
+        sensor se = start_1khz(kd, 8000000u, 1000);
         vsr_vec3 w = exact_rate(25, 25, 0);
         for (int k = 0; k < 40; k++) send(&se, w, 1000u);
         uint64_t rx_ok = LAST.rx_time_us;
@@ -838,10 +826,7 @@ static void replay_flood_goes_stale(void)
 {
     for (int kind = 0; kind < 2; kind++) {
         vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
-        vsr_node_config c = vsr_node_config_default(kd);
-        c.period_us = 1000;
-        reset(&c);
-        sensor se = sensor_make(kd, 500000u, 300);
+        sensor se = start_1khz(kd, 500000u, 300);
         vsr_vec3 w = exact_rate(5, 0, -5);
         vsr_imu_sample last = send(&se, w, 1000u);
         for (int k = 0; k < 39; k++) last = send(&se, w, 1000u);
