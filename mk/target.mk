@@ -49,7 +49,7 @@ $(TGT_UNIT): $(TGT_UNIT_OBJS) $(TGT_LIB) tests/target/mps2-an386.ld
 
 # Prints the run as it goes, then the time and the exit status, and repeats
 # the runner's summary so that the output still ends with "N passed, N failed".
-test-target: $(TGT_UNIT) | qemu-deps
+test-target: $(TGT_UNIT) test-target-canary | qemu-deps
 	@echo "target: $(TGT_UNIT) on qemu-system-arm -M mps2-an386 (Cortex-M4F)"
 	@start=$$(date +%s.%N); \
 	timeout $(QEMU_TIMEOUT) $(QEMU_M4F) -kernel $(TGT_UNIT) | tee $(TGT)/unit.log; \
@@ -58,5 +58,26 @@ test-target: $(TGT_UNIT) | qemu-deps
 	  'BEGIN { printf "target: QEMU ran %.1f s, exit status %d%s\n", b - a, s, s == 124 ? " (timeout)" : "" }'; \
 	tail -n 1 $(TGT)/unit.log; \
 	exit $$status
+
+# The runner's failure paths (tests/target/canary.c), checked before the
+# suites run: a failing check must exit 1 with "1 passed, 1 failed", a fault
+# must exit 3 with "FAULT:".
+CANARY_SRCS := tests/target/canary.c tests/main.c tests/vt.c $(TGT_SUPPORT)
+$(TGT)/canary/suites.def: mk/target.mk
+	@mkdir -p $(@D)
+	@echo 'VT_SUITE(canary)' > $@
+$(TGT)/canary/fail.elf $(TGT)/canary/fault.elf: $(CANARY_SRCS) $(TGT)/canary/suites.def tests/vt.h \
+    $(wildcard tests/target/*.h) tests/target/mps2-an386.ld | arm-deps
+	$(ARM_CC) $(M4F_ARCH) $(TEST_CFLAGS:-I$(BUILD)/tests=-I$(TGT)/canary) $(OPT) \
+	  $(if $(findstring fault,$(@F)),-DCANARY_FAULT) $(TGT_LDFLAGS) -o $@ $(CANARY_SRCS) -lm
+
+.PHONY: test-target-canary
+test-target-canary: $(TGT)/canary/fail.elf $(TGT)/canary/fault.elf | qemu-deps
+	@for c in fail:1:'1 passed, 1 failed' fault:3:'FAULT: exception taken'; do \
+	  name=$${c%%:*}; rest=$${c#*:}; want=$${rest%%:*}; text=$${rest#*:}; \
+	  timeout 60 $(QEMU_M4F) -kernel $(TGT)/canary/$$name.elf > $(TGT)/canary/$$name.log 2>&1; s=$$?; \
+	  if [ $$s -ne $$want ] || ! grep -q "$$text" $(TGT)/canary/$$name.log; then \
+	    echo "target canary: $$name run exited $$s (want $$want) or lacks '$$text':"; cat $(TGT)/canary/$$name.log; exit 1; fi; \
+	  echo "target canary: a deliberate $$name exits $$s with '$$text'"; done
 
 TEST_TARGETS += test-target
