@@ -46,7 +46,22 @@ cross: $(foreach t,$(CROSS_TARGETS),$(CROSS)/$(t)/report.tsv)
 	@cat $(CROSS)/report.md
 	@echo "cross: wrote $(CROSS)/report.md"
 
-# The checks are part of `make cross` (it fails on a forbidden reference).
+# The checks are part of `make cross` (it fails on a forbidden reference);
+# test-cross also proves the scan can fail: tools/firmware/forbidden.c must be
+# refused for each reason, with the double helpers of the soft-float M0+, the
+# single-precision M4F and RV32IMF.
+CROSS_CANARY := m0plus m4f rv32imf
 test-cross: cross
+	@for t in $(CROSS_CANARY); do \
+	  o=$(CROSS)/canary/$$t.o; mkdir -p $(CROSS)/canary; \
+	  case $$t in m0plus) cc="$(CROSS_CC_m0plus)"; b=$(CROSS_BIN_m0plus);; \
+	    m4f) cc="$(CROSS_CC_m4f)"; b=$(CROSS_BIN_m4f);; rv32imf) cc="$(CROSS_CC_rv32imf)"; b=$(CROSS_BIN_rv32imf);; esac; \
+	  $$cc -std=c99 -Os -fstack-usage -fcallgraph-info=su -c tools/firmware/forbidden.c -o $$o || exit 1; \
+	  if $(CROSS_REPORT) scan $$t $$b $$o > $(CROSS)/canary/$$t.tsv; then \
+	    echo "test-cross: $$t: the scan passed tools/firmware/forbidden.c"; exit 1; fi; \
+	  for why in 'double-precision helper' 'double libm function' 'heap or stdio'; do \
+	    grep -q "$$why" $(CROSS)/canary/$$t.tsv || { echo "test-cross: $$t: no '$$why' found in forbidden.c"; exit 1; }; done; \
+	  echo "test-cross: $$t: forbidden.c refused: $$(gawk -F'\t' '$$1 == "bad" { printf "%s%s", n++ ? ", " : "", $$4 }' $(CROSS)/canary/$$t.tsv)"; \
+	done
 
 TEST_TARGETS += test-cross
