@@ -200,7 +200,7 @@ TXT
   # host/m4f lines are space separated inside field 1
   $1 ~ /^(host|m4f) / {
     split($1, w, " "); p = w[1]
-    if (w[2] == "clock") { clk[p] = w[3] }
+    if (w[2] == "clock") { clk[p] = w[3]; for (k = 4; k < length(w); k++) if (w[k] == "calls") ncalls[p] = w[k + 1]; else if (w[k] == "reps") nreps[p] = w[k + 1] }
     if (w[2] == "calib") { ipt = w[3] / w[4] }
     if (w[2] == "bench") { v[p, w[3], w[4]] = w[5]; vmed[p, w[3], w[4]] = w[6]; if (p == "host" && !(w[3] in seen)) { seen[w[3]] = 1; rows[++nr] = w[3] } }
     if (w[2] == "kind") kind[w[3]] = w[4]
@@ -214,6 +214,13 @@ TXT
   $1 == "dead"  { dead[trow[$2]] = 1; next }
   $1 == "unit"  { unit[$2] = $3; next }
   function f1(x) { return x == "" ? "-" : sprintf("%.1f", x) }
+  # A host figure as "min / median" of the blocks; node rows net of the encoding baseline.
+  function hm(r, m,   lo, md) {
+    if (!(("host", r, m) in v)) return "-"
+    lo = v["host", r, m]; md = vmed["host", r, m]
+    if (r ~ /^node_/ && m == "call") { lo -= v["host", r, "base"]; md -= vmed["host", r, "base"] }
+    return sprintf("%.1f / %.1f", lo, md)
+  }
   function m4_ins(r) {   # exact executed instructions per call, icount, call - base + the baseline own
     if (!(("m4f", r, "call") in v) || !(kind[r] in bins) || ipt == 0) return ""
     return (v["m4f", r, "call"] - v["m4f", r, "base"]) * ipt + bins[kind[r]] * per_call(r)
@@ -222,15 +229,14 @@ TXT
   END {
     print "# versor benchmark\n"
     print "One row per public routine (the integrator: per sample, after a few samples of the same input kind)."
-    print "Host columns are " clk["host"] " ticks per call (min of " 15 " blocks of 256 calls); the Cortex-M4F"
+    print "Host columns are " clk["host"] " ticks per call, min / median of " nreps["host"] " blocks of " ncalls["host"] " calls; the Cortex-M4F"
     print "columns come from QEMU and from a pipeline model, not from silicon (see How each figure is obtained).\n"
     print "| routine | host thr | host lat | host call | host Ir/call | M4F bytes | M4F instr/call | M4F cycles/call |"
     print "|---|--:|--:|--:|--:|--:|--:|--:|"
     for (i = 1; i <= nr; i++) {
       r = rows[i]; s = sym(r)
       printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", r,
-        f1(v["host", r, "thr"]), f1(v["host", r, "lat"]),
-        f1(r ~ /^node_/ ? v["host", r, "call"] - v["host", r, "base"] : v["host", r, "call"]),
+        hm(r, "thr"), hm(r, "lat"), hm(r, "call"),
         (r in cg) ? cg[r] : "-", (s in bytes) ? bytes[s] : "-", f1(m4_ins(r)), f1(m4_cyc(r))
     }
     print "\n## Cortex-M4F targets (gcc -O2 -ffp-contract=fast -fno-math-errno)\n"
@@ -248,7 +254,7 @@ TXT
     print "  inlines it (throughput). **host lat**: each call takes the previous result (a dependency chain;"
     print "  conversions as round trips, from_mat3(to_mat3(q)) on from_mat3, likewise on to_euler and to_rotvec)."
     print "  **host call**: the external copy in libversor.a through a function pointer (by-value quaternions cross the x86-64"
-    print "  ABI in packed XMM pairs, which is why the small routines are inline). Min of the blocks."
+    print "  ABI in packed XMM pairs, which is why the small routines are inline). Min and median of the blocks."
     print "  rdtsc counts at the constant TSC rate, not core cycles."
     print "- **host Ir/call**: `valgrind --tool=callgrind`, inclusive instructions per call of the external copy"
     print "  (callees included), exact."
