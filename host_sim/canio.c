@@ -134,9 +134,9 @@ void vsr_canio_to_portable(const struct canfd_frame *in, size_t nbytes, vsr_can_
     memset(out, 0, sizeof *out);
     canid_t id = in->can_id;
     out->flags = 0;
-    if (id & CAN_ERR_FLAG) out->flags |= VSR_CAN_FLAG_ERR;
     if (id & CAN_RTR_FLAG) out->flags |= VSR_CAN_FLAG_RTR;
-    if (id & CAN_EFF_FLAG) { out->flags |= VSR_CAN_FLAG_EFF; out->id = id & CAN_EFF_MASK; }
+    if (id & CAN_ERR_FLAG) { out->flags |= VSR_CAN_FLAG_ERR; out->id = id & CAN_ERR_MASK; }  /* error class */
+    else if (id & CAN_EFF_FLAG) { out->flags |= VSR_CAN_FLAG_EFF; out->id = id & CAN_EFF_MASK; }
     else out->id = id & CAN_SFF_MASK;
     size_t cap = CAN_MAX_DLEN;
     if (nbytes == CANFD_MTU) {
@@ -153,7 +153,8 @@ int vsr_canio_from_portable(const vsr_can_frame *in, struct canfd_frame *out)
 {
     memset(out, 0, sizeof *out);
     int fd = (in->flags & VSR_CAN_FLAG_FD) != 0;
-    if (in->flags & VSR_CAN_FLAG_EFF) out->can_id = (in->id & CAN_EFF_MASK) | CAN_EFF_FLAG;
+    if (in->flags & VSR_CAN_FLAG_ERR) out->can_id = (in->id & CAN_ERR_MASK) | CAN_ERR_FLAG;
+    else if (in->flags & VSR_CAN_FLAG_EFF) out->can_id = (in->id & CAN_EFF_MASK) | CAN_EFF_FLAG;
     else out->can_id = in->id & CAN_SFF_MASK;
     if (in->flags & VSR_CAN_FLAG_RTR) out->can_id |= CAN_RTR_FLAG;
     size_t cap = fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN;

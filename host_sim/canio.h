@@ -34,7 +34,10 @@ int vsr_canio_send(vsr_canio *c, const struct canfd_frame *f, int fd, int timeou
 size_t vsr_canio_send_batch(vsr_canio *c, const struct canfd_frame *f, const uint8_t *fd, size_t n,
                             int timeout_ms, uint64_t *retries, uint64_t *syscalls);
 
-/* Linux frame <-> portable frame. nbytes: CAN_MTU or CANFD_MTU, as read. */
+/* Linux frame <-> portable frame. nbytes: CAN_MTU or CANFD_MTU, as read.
+ * An error frame (CAN_ERR_FLAG) keeps its error class (CAN_ERR_MASK) as the
+ * id and VSR_CAN_FLAG_ERR, both ways; the payload is cut to the frame's
+ * capacity (8 or 64 bytes). */
 void vsr_canio_to_portable(const struct canfd_frame *in, size_t nbytes, vsr_can_frame *out);
 /* Returns 1 when the frame is CAN FD (send CANFD_MTU bytes), 0 classic. */
 int vsr_canio_from_portable(const vsr_can_frame *in, struct canfd_frame *out);

@@ -2,7 +2,7 @@
 # and their tests. Host code may use double and Linux headers.
 #
 #   make host        build/host/versor-sim, build/host/versor-node
-#   make test-host   scenarios' truth, IMU error model, fault injector (no CAN needed)
+#   make test-host   scenarios' truth, IMU error model, fault injector, CAN frame conversion (no CAN needed)
 #   make test-e2e    simulator -> vcan0 -> node, through host_sim/vcan-run
 
 HOST_CFLAGS  := -std=gnu11 -Wall -Wextra -Werror -O2 -g $(CPPFLAGS) -Ihost_sim
@@ -42,9 +42,9 @@ host: $(SIM_BIN) $(NODE_BIN)
 
 TEST_HOST_BIN := $(HOST_BUILD)/test_host
 
-$(TEST_HOST_BIN): host_sim/tests/test_host.c tests/vt.c tests/vt.h $(SIM_CORE_OBJS) $(REF_OBJ) $(LIB)
+$(TEST_HOST_BIN): host_sim/tests/test_host.c tests/vt.c tests/vt.h $(SIM_CORE_OBJS) $(REF_OBJ) $(CANIO_OBJ) $(LIB)
 	@mkdir -p $(@D)
-	$(HOST_CC) $(HOST_CFLAGS) -Itests -o $@ host_sim/tests/test_host.c tests/vt.c $(SIM_CORE_OBJS) $(REF_OBJ) $(LIB) -lm
+	$(HOST_CC) $(HOST_CFLAGS) -Itests -o $@ host_sim/tests/test_host.c tests/vt.c $(SIM_CORE_OBJS) $(REF_OBJ) $(CANIO_OBJ) $(LIB) -lm
 
 .PHONY: host test-host test-e2e
 test-host: $(TEST_HOST_BIN)

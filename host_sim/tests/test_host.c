@@ -1,10 +1,13 @@
 /* Host-only tests of the simulation harness (no CAN needed): scenario truth
- * consistency, IMU error model statistics, fault injector counts.
+ * consistency, IMU error model statistics, fault injector counts, the Linux
+ * <-> portable CAN frame conversion.
  * Run by `make test-host`; output and exit status as tests/vt.h. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "vt.h"
+#include <linux/can/error.h>
+#include "canio.h"
 #include "dmath.h"
 #include "faults.h"
 #include "imu_model.h"
@@ -524,6 +527,55 @@ static void check_reference(void)
     }
 }
 
+/* ---- Linux <-> portable CAN frames ------------------------------------------ */
+
+static bool same_portable(const vsr_can_frame *a, const vsr_can_frame *b)
+{
+    return a->id == b->id && a->flags == b->flags && a->len == b->len && memcmp(a->data, b->data, a->len) == 0;
+}
+
+static void check_canio(void)
+{
+    static const struct { uint32_t id; uint8_t flags, len; } cases[] = {
+        { 0x123, 0, 8 }, { 0x7FF, 0, 0 }, { 0x1ABCDEF0, VSR_CAN_FLAG_EFF, 5 },
+        { 0x321, VSR_CAN_FLAG_RTR, 0 }, { 0x1FFFFFFF, VSR_CAN_FLAG_EFF | VSR_CAN_FLAG_RTR, 0 },
+        { 0x040, VSR_CAN_FLAG_ERR, 8 },                        /* CAN_ERR_BUSOFF */
+        { 0x200, VSR_CAN_FLAG_ERR, 8 },                        /* CAN_ERR_CNT */
+        { 0x1FFFFFFF, VSR_CAN_FLAG_ERR, 8 },                   /* every error class bit */
+        { 0x150, VSR_CAN_FLAG_FD, 64 }, { 0x150, VSR_CAN_FLAG_FD | VSR_CAN_FLAG_BRS, 12 },
+        { 0x1000150, VSR_CAN_FLAG_FD | VSR_CAN_FLAG_BRS | VSR_CAN_FLAG_EFF, 48 },
+    };
+    int bad = 0;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        vsr_can_frame p, back;
+        memset(&p, 0, sizeof p);
+        p.id = cases[i].id; p.flags = cases[i].flags; p.len = cases[i].len;
+        for (unsigned k = 0; k < p.len; k++) p.data[k] = (uint8_t)(37u * k + i);
+        struct canfd_frame lf;
+        int fd = vsr_canio_from_portable(&p, &lf);
+        if (fd != ((p.flags & VSR_CAN_FLAG_FD) != 0)) bad++;
+        if (((lf.can_id & CAN_ERR_FLAG) != 0) != ((p.flags & VSR_CAN_FLAG_ERR) != 0)) bad++;
+        vsr_canio_to_portable(&lf, fd ? CANFD_MTU : CAN_MTU, &back);
+        if (!same_portable(&p, &back)) { bad++; printf("    case %zu: id %#x flags %#x -> %#x flags %#x\n", i,
+                                                   (unsigned)p.id, p.flags, (unsigned)back.id, back.flags); }
+    }
+    VT_CHECK(bad == 0);
+    /* A length past the frame's capacity is cut, not copied past the buffer. */
+    vsr_can_frame p, back;
+    memset(&p, 0, sizeof p);
+    p.id = 0x10; p.len = 64;
+    struct canfd_frame lf;
+    VT_CHECK(vsr_canio_from_portable(&p, &lf) == 0 && lf.len == CAN_MAX_DLEN);
+    lf.len = 200;
+    vsr_canio_to_portable(&lf, CANFD_MTU, &back);
+    VT_CHECK(back.len == CANFD_MAX_DLEN && (back.flags & VSR_CAN_FLAG_FD));
+    /* A Linux error frame as the kernel delivers it (can_id = CAN_ERR_FLAG | class). */
+    memset(&lf, 0, sizeof lf);
+    lf.can_id = CAN_ERR_FLAG | CAN_ERR_RESTARTED; lf.len = CAN_ERR_DLC;
+    vsr_canio_to_portable(&lf, CAN_MTU, &back);
+    VT_CHECK(back.flags == VSR_CAN_FLAG_ERR && back.id == CAN_ERR_RESTARTED && back.len == CAN_ERR_DLC);
+}
+
 int main(void)
 {
     vt_suite = "scenario";
@@ -542,6 +594,8 @@ int main(void)
     check_faults();
     vt_suite = "reference";
     check_reference();
+    vt_suite = "canio";
+    check_canio();
     printf("%lu passed, %lu failed\n", vt_passed, vt_failed);
     return vt_failed ? 1 : 0;
 }
