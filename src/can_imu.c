@@ -246,43 +246,53 @@ static void decode_fd(const uint8_t *d, vsr_can_msg *m)
     m->flags = s->flags;
 }
 
+/* Checks first, then writes *out directly: no whole-message temporary (a
+ * 140-byte clear and copy per frame, most of the decoder's cost on a
+ * Cortex-M). A classic frame writes every field but fd. */
 vsr_can_result vsr_can_decode(const vsr_can_ids *ids, const vsr_can_frame *f, vsr_can_msg *out)
 {
-    vsr_can_msg m = {0};
     if (f->flags & VSR_CAN_FLAG_ERR) return VSR_CAN_E_ERRFRAME;
     if (f->flags & VSR_CAN_FLAG_RTR) return VSR_CAN_E_RTR;
     if ((f->flags & VSR_CAN_FLAG_EFF) || f->id > 0x7FFu) return VSR_CAN_E_UNKNOWN_ID;
 
     bool fd = (f->flags & VSR_CAN_FLAG_FD) != 0;
+    const uint8_t *d = f->data;
     if (f->id >= ids->classic_base && f->id <= ids->classic_base + 3u) {
-        m.type = (uint8_t)(f->id - ids->classic_base);
+        uint8_t type = (uint8_t)(f->id - ids->classic_base);
         if (fd) return VSR_CAN_E_FORMAT;
         if (f->len != VSR_CAN_CLASSIC_LEN) return VSR_CAN_E_LENGTH;
-        if (classic_crc(f->id, f->data) != f->data[7]) return VSR_CAN_E_CRC;
-        const uint8_t *d = f->data;
-        m.counter = (uint8_t)(d[6] & 0x0Fu);
-        if (m.counter >= VSR_CAN_COUNTER_MOD) return VSR_CAN_E_COUNTER;
-        if (m.type == VSR_CAN_MSG_TIME) {
-            m.time_us = get32(d);
-            m.seq = get16(d + 4);
-            m.flags = (uint8_t)(d[6] >> 4);
+        if (classic_crc(f->id, d) != d[7]) return VSR_CAN_E_CRC;
+        uint8_t counter = (uint8_t)(d[6] & 0x0Fu);
+        if (counter >= VSR_CAN_COUNTER_MOD) return VSR_CAN_E_COUNTER;
+        out->type = type;
+        out->counter = counter;
+        if (type == VSR_CAN_MSG_TIME) {
+            out->time_us = get32(d);
+            out->seq = get16(d + 4);
+            out->flags = (uint8_t)(d[6] >> 4);
+            out->clip = 0;
+            out->valid = false;
+            for (int i = 0; i < 3; i++) out->raw[i] = 0;
+            out->v.x = 0.0f; out->v.y = 0.0f; out->v.z = 0.0f;
         } else {
-            for (int i = 0; i < 3; i++) m.raw[i] = as_i16(get16(d + 2 * i));
-            m.clip = (uint8_t)((d[6] >> 4) & 7u);
-            m.valid = (d[6] & 0x80u) != 0;
-            float lsb = m.type == VSR_CAN_MSG_GYRO ? VSR_CAN_GYRO_LSB
-                      : m.type == VSR_CAN_MSG_ACCEL ? VSR_CAN_ACCEL_LSB : VSR_CAN_MAG_LSB;
-            m.v = scaled(m.raw, lsb);
+            out->time_us = 0;
+            out->seq = 0;
+            out->flags = 0;
+            for (int i = 0; i < 3; i++) out->raw[i] = as_i16(get16(d + 2 * i));
+            out->clip = (uint8_t)((d[6] >> 4) & 7u);
+            out->valid = (d[6] & 0x80u) != 0;
+            float lsb = type == VSR_CAN_MSG_GYRO ? VSR_CAN_GYRO_LSB
+                      : type == VSR_CAN_MSG_ACCEL ? VSR_CAN_ACCEL_LSB : VSR_CAN_MAG_LSB;
+            out->v = scaled(out->raw, lsb);
         }
-    } else if (f->id == ids->fd_id) {
-        m.type = VSR_CAN_MSG_FD;
-        if (!fd) return VSR_CAN_E_FORMAT;
-        if (f->len != VSR_CAN_FD_LEN) return VSR_CAN_E_LENGTH;
-        if (fd_crc(f->id, f->data) != get16(f->data)) return VSR_CAN_E_CRC;
-        decode_fd(f->data, &m);
-    } else {
-        return VSR_CAN_E_UNKNOWN_ID;
+        return VSR_CAN_OK;
     }
-    *out = m;
+    if (f->id != ids->fd_id) return VSR_CAN_E_UNKNOWN_ID;
+    if (!fd) return VSR_CAN_E_FORMAT;
+    if (f->len != VSR_CAN_FD_LEN) return VSR_CAN_E_LENGTH;
+    if (fd_crc(f->id, d) != get16(d)) return VSR_CAN_E_CRC;
+    for (size_t i = 0; i < sizeof *out; i++) ((unsigned char *)out)[i] = 0;
+    out->type = VSR_CAN_MSG_FD;
+    decode_fd(d, out);
     return VSR_CAN_OK;
 }

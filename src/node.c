@@ -87,7 +87,7 @@ bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg)
 }
 
 size_t vsr_node_outputs_ready(const vsr_node *n) { return n->out_count; }
-const vsr_node_output *vsr_node_latest(const vsr_node *n) { return n->have_last ? &n->last : NULL; }
+const vsr_node_output *vsr_node_latest(const vsr_node *n) { return n->have_last ? &n->out[n->last_idx] : NULL; }
 vsr_node_status vsr_node_get_status(const vsr_node *n) { return (vsr_node_status)n->h.status; }
 vsr_quat vsr_node_attitude(const vsr_node *n) { return n->q_good; }
 
@@ -196,7 +196,8 @@ static void emit_record(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, uint6
         n->out_count--;
         n->h.output_overruns++;
     }
-    vsr_node_output *o = &n->out[(n->out_head + n->out_count) % VSR_NODE_QUEUE];   /* filled in place */
+    unsigned slot = (n->out_head + n->out_count) % VSR_NODE_QUEUE;
+    vsr_node_output *o = &n->out[slot];   /* filled in place */
     o->q_nb = n->q_good;
     o->rate_b = n->rate_last;
     o->status = n->h.status;
@@ -211,7 +212,7 @@ static void emit_record(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, uint6
     o->mag_b = n->mag_b;
     o->mag_seq = n->mag_seq;
     n->out_count++;
-    n->last = *o;
+    n->last_idx = (uint8_t)slot;
     n->have_last = true;
 }
 

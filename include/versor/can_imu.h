@@ -195,7 +195,10 @@ typedef enum {
                                 counter (repeated counter) */
 } vsr_can_result;
 
-/* A decoded frame. Which fields mean something depends on type. */
+/* A decoded frame. Which fields mean something depends on type: a classic
+ * frame (TIME/GYRO/ACCEL/MAG) writes every field except fd, setting those
+ * its type does not carry to zero; an FD frame writes type, counter and fd
+ * and zeroes the rest. */
 typedef struct {
     uint8_t  type;        /* vsr_can_msg_type */
     uint8_t  counter;

@@ -134,8 +134,9 @@ typedef struct {
     vsr_att att;
     vsr_node_health h;
     vsr_node_output out[VSR_NODE_QUEUE];
-    vsr_node_output last;
     uint8_t  out_head, out_count;
+    uint8_t  last_idx;        /* out[] slot of the newest record: only the next
+                                 record can overwrite it, and that one is newer */
     bool     have_prev, have_last, stale;
     uint64_t raw_prev;        /* previous accepted sample: wire time (classic: u32 value) */
     uint64_t t_prev;          /* ... unwrapped */
@@ -176,7 +177,9 @@ size_t vsr_node_poll(vsr_node *n, uint64_t now_us);
 bool vsr_node_pop_output(vsr_node *n, vsr_node_output *out);
 /* Output records waiting. */
 size_t vsr_node_outputs_ready(const vsr_node *n);
-/* The newest record produced (popped or not); NULL before the first. */
+/* The newest record produced (popped or not); NULL before the first. The
+ * pointer is into n: valid until the next vsr_node_push_frame, which may
+ * overwrite it. */
 const vsr_node_output *vsr_node_latest(const vsr_node *n);
 /* Counters, including the assembler's. */
 const vsr_node_health *vsr_node_get_health(const vsr_node *n);
