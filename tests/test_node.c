@@ -1018,6 +1018,13 @@ static void api_corners(void)
     vsr_node_output o;
     VT_CHECK(vsr_node_pop_output(&N, &o) && o.seq == 10u - VSR_NODE_QUEUE);
     VT_CHECK(vsr_node_latest(&N) != NULL && vsr_node_latest(&N)->seq == 9u);
+    /* The newest record stays readable when every record is popped, and is
+     * the same as the last one popped. */
+    vsr_node_output last = o;
+    while (vsr_node_pop_output(&N, &o)) last = o;
+    const vsr_node_output *l = vsr_node_latest(&N);
+    VT_CHECK(l != NULL && l->seq == 9u && last.seq == 9u && l->sample_time_us == last.sample_time_us &&
+             same_q(l->q_nb, last.q_nb) && l->status == last.status);
     int names = 0;
     for (int s = 0; s <= 2; s++) if (vsr_node_status_name((vsr_node_status)s)[0] == '?') names++;
     VT_CHECK(names == 0 && VSR_NODE_VALID == 0 && VSR_NODE_DEGRADED == 1 && VSR_NODE_INVALID == 2);
