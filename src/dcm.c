@@ -24,44 +24,105 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u)
     return m;
 }
 
-vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
+/* Bar-Itzhack's K + I of M, symmetric: the diagonal kw..kz, the skew parts
+ * a, b, c (row w) and the symmetric parts d, e, f. Eigenvalues 4, 0, 0, 0 for
+ * an orthogonal M, whose K + I = 4 q q^T. */
+typedef struct { float kw, kx, ky, kz, a, b, c, d, e, f; } bar_itzhack;
+
+static inline bar_itzhack bi_of(const vsr_mat3 *M)
 {
-    float m00 = M.m[0][0], m01 = M.m[0][1], m02 = M.m[0][2];
-    float m10 = M.m[1][0], m11 = M.m[1][1], m12 = M.m[1][2];
-    float m20 = M.m[2][0], m21 = M.m[2][1], m22 = M.m[2][2];
-    /* K + I, with K Bar-Itzhack's symmetric 4x4 matrix of M (eigenvalues 3,
-     * -1, -1, -1 for an orthogonal M, whose K + I = 4 q q^T). */
-    float kw = 1.0f + m00 + m11 + m22, kx = 1.0f + m00 - m11 - m22;
-    float ky = 1.0f - m00 + m11 - m22, kz = 1.0f - m00 - m11 + m22;
-    float a = m21 - m12, b = m02 - m20, c = m10 - m01;
-    float d = m01 + m10, e = m02 + m20, f = m12 + m21;
-    /* Shepperd: the column with the largest diagonal (4w^2, 4x^2, 4y^2 or
-     * 4z^2) is q scaled by 4 q_k, never a cancelled small number (exact near
-     * pi about any axis), and needs no square root of its own. */
-    vsr_quat col;
-    if (kw >= kx && kw >= ky && kw >= kz) col = vsr_quat_make(kw, a, b, c);
-    else if (kx >= ky && kx >= kz)        col = vsr_quat_make(a, kx, d, e);
-    else if (ky >= kz)                    col = vsr_quat_make(b, d, ky, f);
-    else                                  col = vsr_quat_make(c, e, f, kz);
-    /* For a non-orthogonal M the column is not an eigenvector: power steps
-     * q <- (K + I) q converge to the dominant one, the quaternion of the
-     * nearest rotation (Frobenius), shrinking the error by about the defect
-     * each step. One step is always taken; how far it moved the column (the
-     * part of p not along col) says whether more are needed: at rounding
-     * level for an orthogonal M, so that case costs one step and one check. */
-    vsr_quat q = col;
+    float m00 = M->m[0][0], m01 = M->m[0][1], m02 = M->m[0][2];
+    float m10 = M->m[1][0], m11 = M->m[1][1], m12 = M->m[1][2];
+    float m20 = M->m[2][0], m21 = M->m[2][1], m22 = M->m[2][2];
+    bar_itzhack k;
+    k.kw = 1.0f + m00 + m11 + m22; k.kx = 1.0f + m00 - m11 - m22;
+    k.ky = 1.0f - m00 + m11 - m22; k.kz = 1.0f - m00 - m11 + m22;
+    k.a = m21 - m12; k.b = m02 - m20; k.c = m10 - m01;
+    k.d = m01 + m10; k.e = m02 + m20; k.f = m12 + m21;
+    return k;
+}
+
+static inline vsr_quat bi_mul(const bar_itzhack *k, vsr_quat q)
+{
+    return vsr_quat_make(k->kw * q.w + k->a * q.x + k->b * q.y + k->c * q.z,
+                         k->a * q.w + k->kx * q.x + k->d * q.y + k->e * q.z,
+                         k->b * q.w + k->d * q.x + k->ky * q.y + k->f * q.z,
+                         k->c * q.w + k->e * q.x + k->f * q.y + k->kz * q.z);
+}
+
+/* Out of line (gcc, clang): the first step then keeps everything in the
+ * FPU's scratch registers instead of saving s16-s31 on every call. */
+#if defined(__GNUC__)
+#define FROM_MAT3_SLOW __attribute__((noinline, cold))
+#else
+#define FROM_MAT3_SLOW
+#endif
+
+/* Shepperd: a column of K + I with a large diagonal kk (4w^2, 4x^2, 4y^2 or
+ * 4z^2) is q scaled by 4 q_k, never a cancelled small number (exact near pi
+ * about any axis). The first step takes one with kk >= 1 (|q_k| >= 1/2) as
+ * soon as it is known, for any M: w when kw = 1 + tr >= 1 (so a zero M gives
+ * the identity), otherwise the largest of the other three (they sum to
+ * 3 - tr > 3). The power steps start from the largest of all four. */
+static inline vsr_quat shepperd_column(const bar_itzhack *k, bool largest, float *kk)
+{
+    if (largest ? k->kw >= k->kx && k->kw >= k->ky && k->kw >= k->kz : k->kw >= 1.0f)
+                                          { *kk = k->kw; return vsr_quat_make(k->kw, k->a, k->b, k->c); }
+    if (k->kx >= k->ky && k->kx >= k->kz) { *kk = k->kx; return vsr_quat_make(k->a, k->kx, k->d, k->e); }
+    if (k->ky >= k->kz)                   { *kk = k->ky; return vsr_quat_make(k->b, k->d, k->ky, k->f); }
+    *kk = k->kz;
+    return vsr_quat_make(k->c, k->e, k->f, k->kz);
+}
+
+/* Power steps q <- (K + I) q from Shepperd's column until the part of the
+ * product not along q is at rounding level: the dominant eigenvector, the
+ * quaternion of the nearest rotation (Frobenius), the error shrinking by
+ * about the defect each step; at most FROM_MAT3_MAX_STEPS. Only a
+ * non-orthogonal M, or a zero, non-finite or extreme one, comes here. */
+FROM_MAT3_SLOW static vsr_quat power_steps(const vsr_mat3 *M)
+{
+    bar_itzhack k = bi_of(M);
+    float kk;
+    vsr_quat q = shepperd_column(&k, true, &kk);
     for (int it = 0; it < FROM_MAT3_MAX_STEPS; it++) {
-        vsr_quat p = vsr_quat_make(kw * q.w + a * q.x + b * q.y + c * q.z,
-                                   a * q.w + kx * q.x + d * q.y + e * q.z,
-                                   b * q.w + d * q.x + ky * q.y + f * q.z,
-                                   c * q.w + e * q.x + f * q.y + kz * q.z);
+        vsr_quat p = bi_mul(&k, q);
         float pq = vsr_quat_dot(p, q), qq = vsr_quat_dot(q, q);
         float res = fabsf(p.w * qq - pq * q.w) + fabsf(p.x * qq - pq * q.x)
                   + fabsf(p.y * qq - pq * q.y) + fabsf(p.z * qq - pq * q.z);
         q = vsr_quat_normalize(p);           /* zero or non-finite M -> identity */
         if (!(res > FROM_MAT3_RESIDUAL * pq * qq)) break;   /* NaN stops too */
     }
-    return q.w < 0.0f ? vsr_quat_scale(q, -1.0f) : q;
+    return q;
+}
+
+vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
+{
+    bar_itzhack k = bi_of(&M);
+    float kk;
+    vsr_quat col = shepperd_column(&k, false, &kk);
+    /* For a non-orthogonal M the column is not an eigenvector. One power
+     * step p = (K + I) col is always taken; its pivot entry is |col|^2 = pk
+     * (col is row k of the symmetric K + I), so kk p - pk col, zero for an
+     * eigenvector, says cheaply whether p is done: at rounding level for an
+     * orthogonal M, which then costs this one step and a square root. Its
+     * eigenvalue pk / kk (4 for a rotation) must also exceed 2: an M within
+     * Frobenius distance 1 of a rotation has one eigenvalue above 2 and the
+     * others below (||K + I - 4 q q^T||_2 <= 2 ||M - R||_F), so the column is
+     * the dominant eigenvector, not another one. */
+    vsr_quat p = bi_mul(&k, col);
+    float pk = vsr_quat_dot(col, col);
+    float res = fabsf(kk * p.w - pk * col.w) + fabsf(kk * p.x - pk * col.x)
+              + fabsf(kk * p.y - pk * col.y) + fabsf(kk * p.z - pk * col.z);
+    float pp = vsr_quat_dot(p, p);
+    float r;
+    if (res <= FROM_MAT3_RESIDUAL * kk * pk && pk > 2.0f * kk &&
+        pp >= VSR_QUAT_FAST_MIN && pp <= VSR_QUAT_FAST_MAX) {
+        r = sqrtf(pp) * (1.0f / pp);   /* 1/|p|: independent operations, as in vsr_quat_normalize */
+    } else {
+        p = power_steps(&M);           /* non-orthogonal, zero, non-finite or extreme M: unit */
+        r = 1.0f;
+    }
+    return vsr_quat_scale(p, p.w < 0.0f ? -r : r);   /* w >= 0 */
 }
 
 /* copysignf(0.5f, x) as four integer instructions (gcc 12 spends six). */

@@ -190,6 +190,12 @@ static void test_dcm_non_orthogonal(void)
     VT_LE(wsmall, 2e-6);
     VT_LE(wbig, 2e-6);
     VT_LE(wnorm, 2);
+    /* Far from orthogonal, symmetric with tr >= 0: the w column (1.5, 0, 0, 0)
+     * is an exact eigenvector of K + I, but not the dominant one (eigenvalue
+     * 1.5 against 3): the nearest rotation is pi about x. */
+    vsr_mat3 sym = { { { 1.25f, 0, 0 }, { 0, -0.375f, 0 }, { 0, 0, -0.375f } } };
+    vsr_quat qs = vsr_quat_from_mat3(sym);
+    VT_CHECK(fabsf(qs.x) == 1.0f && qs.w == 0.0f && qs.y == 0.0f && qs.z == 0.0f);
     /* garbage: zero and NaN matrices give the identity */
     vsr_mat3 z = { { { 0 } } };
     vsr_quat qz = vsr_quat_from_mat3(z);

@@ -39,11 +39,12 @@ vsr_quat vsr_quat_from_axis_angle(vsr_vec3 axis, float angle);
  * to float precision (normalise first otherwise); no hidden normalisation. */
 vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
 
-/* The quaternion of M (w >= 0). Shepperd's method picks the best-conditioned
+/* The quaternion of M (w >= 0). Shepperd's method picks a well-conditioned
  * pivot (exact near pi about any axis); shifted power steps on Bar-Itzhack's
  * K matrix then make it the nearest rotation (Frobenius) for a non-orthogonal
- * M (one step for an orthogonal M, a few for a defect of 1e-2). Unit norm
- * always; non-finite or zero M -> identity. */
+ * M: one step and a check for an orthogonal M, a few more for a defect of
+ * 1e-2 (up to 8: enough for 0.1). Unit norm always; non-finite or zero
+ * M -> identity. */
 vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
 
 /* The quaternion of a rotation matrix M (w >= 0) by Shepperd's method alone,
