@@ -24,11 +24,10 @@
 #include "versor/versor.h"
 
 #define EPS ((double)FLT_EPSILON)
-/* |vsr_att_get| - 1 allowed: att.h says "unit to ~1e-7"; asserted within
- * 1e-6 while every increment is realistic (<= BIG_STEP rad per sample), and
- * within 1e-5 always: larger steps reach a few 1e-6 (docs/fuzz-findings.md F7). */
+/* |vsr_att_get| - 1 allowed: att.h says "unit to ~2e-7 (4e-7 with steps
+ * above 0.05 rad)"; asserted within 1e-6 for every sequence (since the fix
+ * of docs/fuzz-findings.md F7). The worst seen is reported per step class. */
 #define UNIT_TOL     1e-6
-#define UNIT_TOL_BIG 1e-5
 #define BIG_STEP     0.05
 
 /* Worst |q| - 1 seen per method, printed at exit (the figure for the report). */
@@ -186,9 +185,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         int mi = (int)method <= 4 ? (int)method : 1;
         double ue = fabs(qnorm(g) - 1.0);
         if (ue > worst_unit[big][mi]) worst_unit[big][mi] = ue;
-        FZ_CHECK_KNOWN(7, big, ue <= UNIT_TOL, "vsr_att_get not unit after %u samples (method %d recon %d): |q| - 1 = %g",
-                       fed, (int)method, (int)recon, qnorm(g) - 1.0);
-        FZ_CHECK(ue <= UNIT_TOL_BIG, "vsr_att_get not unit after %u samples (method %d recon %d): |q| - 1 = %g",
+        FZ_CHECK(ue <= UNIT_TOL, "vsr_att_get not unit after %u samples (method %d recon %d): |q| - 1 = %g",
                  fed, (int)method, (int)recon, qnorm(g) - 1.0);
     }
     FZ_CHECK(vsr_att_accepted(&s) + vsr_att_rejected(&s) == fed, "accepted %u + rejected %u != %u fed",

@@ -56,27 +56,47 @@ static inline vsr_vec3 vsum(vsr_vec3 a, vsr_vec3 b, vsr_vec3 *err)
 
 /* Scale q_hi + q_lo to unit norm by adding c q (c = 1/|q| - 1): a scaling
  * cannot rotate, and the add keeps the direction to double-float precision.
- * Folds q_lo into q_hi first so that |q_lo| <= ulp(q_hi)/2 again. */
-static void renormalize(vsr_att *s)
+ * Folds q_lo into q_hi first so that |q_lo| <= ulp(q_hi)/2 again. Far from
+ * unit (|q|^2 - 1 = d beyond 1e-2: an RK4 step near VSR_ATT_MAX_STEP can
+ * reach |q| = 40) the rounding of c, times |q|, is left over: a second pass
+ * takes that from a few 1e-6 to rounding level. */
+#if defined(__GNUC__)
+#define ATT_OUT_OF_LINE __attribute__((noinline))   /* keeps the callers' hot paths free of its registers */
+#else
+#define ATT_OUT_OF_LINE
+#endif
+ATT_OUT_OF_LINE static void renormalize(vsr_att *s)
 {
-    vsr_quat h = s->q_hi, l = s->q_lo;
-    s->q_hi = vsr_quat_make(0.0f, 0.0f, 0.0f, 0.0f);
-    s->q_lo = s->q_hi;
-    acc_quat(s, h);
-    acc_quat(s, l);
-    h = s->q_hi; l = s->q_lo;
-    float d = (vsr_quat_dot(h, h) - 1.0f) + 2.0f * vsr_quat_dot(h, l);
-    float c;
-    if (fabsf(d) < 1e-2f) c = d * (-0.5f + 0.375f * d);   /* (1+d)^-1/2 - 1; next term 5/16 d^3 */
-    else c = 1.0f / sqrtf(1.0f + d) - 1.0f;
-    acc_quat(s, vsr_quat_scale(h, c));
+    for (int pass = 0; pass < 2; pass++) {
+        vsr_quat h = s->q_hi, l = s->q_lo;
+        s->q_hi = vsr_quat_make(0.0f, 0.0f, 0.0f, 0.0f);
+        s->q_lo = s->q_hi;
+        acc_quat(s, h);
+        acc_quat(s, l);
+        h = s->q_hi; l = s->q_lo;
+        float d = (vsr_quat_dot(h, h) - 1.0f) + 2.0f * vsr_quat_dot(h, l);
+        if (fabsf(d) < 1e-2f) {   /* (1+d)^-1/2 - 1; next term 5/16 d^3 */
+            acc_quat(s, vsr_quat_scale(h, d * (-0.5f + 0.375f * d)));
+            break;
+        }
+        acc_quat(s, vsr_quat_scale(h, 1.0f / sqrtf(1.0f + d) - 1.0f));
+    }
     s->since_renorm = 0;
 }
 
-static inline void after_commit(vsr_att *s)
+/* An update above 0.05 rad: the rounding of e = Q(phi) - 1, times |e|, would
+ * add up over VSR_ATT_RENORM_EVERY updates to a few 1e-6 of |q| - 1 (fuzz
+ * finding F7), so it is renormalised at once. Told by e.w = cos(|phi|/2) - 1
+ * alone, which every update computes: one compare. (EULER's and RK4's e are
+ * not of that form; they renormalise every update anyway.) */
+#define BIG_STEP_W (-3.1249e-4f)   /* cos(0.025) - 1 */
+static inline bool big_step(vsr_quat e) { return e.w < BIG_STEP_W; }
+
+static inline void after_commit(vsr_att *s, vsr_quat e)
 {
     s->since_renorm++;
-    if (s->method == VSR_ATT_EULER || s->method == VSR_ATT_RK4 || s->since_renorm >= VSR_ATT_RENORM_EVERY)
+    if (s->method == VSR_ATT_EULER || s->method == VSR_ATT_RK4 || s->since_renorm >= VSR_ATT_RENORM_EVERY ||
+        big_step(e))
         renormalize(s);
 }
 
@@ -85,7 +105,7 @@ static inline void after_commit(vsr_att *s)
 static void commit(vsr_att *s, vsr_quat e)
 {
     acc_quat(s, vsr_quat_mul(s->q_hi, e));
-    after_commit(s);
+    after_commit(s, e);
 }
 
 /* As commit, e having a known low vector part e_lo: q_hi (x) (0, e_lo) is
@@ -95,7 +115,7 @@ static void commit_split(vsr_att *s, vsr_quat e, vsr_vec3 e_lo)
     acc_quat(s, vsr_quat_mul(s->q_hi, e));
     vsr_quat d = vsr_quat_mul(s->q_hi, vsr_quat_from_vec3(e_lo));
     s->q_lo = vsr_quat_add(s->q_lo, d);
-    after_commit(s);
+    after_commit(s, e);
 }
 
 /* Q(phi + phi_lo) - 1 = e + (0, e_lo): the series of vsr_rotvec_expm1 with the
@@ -477,7 +497,9 @@ void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta)
         return;
     }
     s->n_dth = 0; s->pend = 0;
-    acc_quat(s, vsr_quat_mul(s->q_hi, vsr_rotvec_expm1(coning2(s->dth[0], dtheta, 2.0f / 3.0f))));
+    vsr_quat e = vsr_rotvec_expm1(coning2(s->dth[0], dtheta, 2.0f / 3.0f));
+    if (big_step(e)) s->since_renorm = VSR_ATT_RENORM_EVERY;   /* told before the update: no live flag */
+    acc_quat(s, vsr_quat_mul(s->q_hi, e));
     if (++s->since_renorm >= VSR_ATT_RENORM_EVERY) renormalize(s);
 }
 
@@ -542,7 +564,9 @@ vsr_quat vsr_att_get(const vsr_att *s)
 {
     vsr_quat q = vsr_quat_add(s->q_hi, s->q_lo);
     if (!s->pend) return q;
-    return vsr_quat_add(q, vsr_quat_mul(q, vsr_rotvec_expm1(s->phi_pend)));
+    vsr_quat e = vsr_rotvec_expm1(s->phi_pend);
+    q = vsr_quat_add(q, vsr_quat_mul(q, e));
+    return big_step(e) ? vsr_quat_normalize(q) : q;   /* as after_commit: F7 */
 }
 
 uint32_t vsr_att_rejected(const vsr_att *s) { return s->rejected; }

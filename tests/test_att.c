@@ -533,8 +533,45 @@ static void test_deriv(void)
     VT_CHECK(fabsf(left.x - d.x) + fabsf(left.y - d.y) + fabsf(left.z - d.z) > 0.1f);
 }
 
+/* Fuzz finding F7: updates near VSR_ATT_MAX_STEP kept |q| - 1 at a few 1e-6
+ * (RK4 over unequal intervals reached |q| = 44.7 before renormalising).
+ * Every method, every input kind, steps of 2.9 rad over intervals that
+ * alternate 0.085 s and 0.65 s: unit to the documented 4e-7. */
+static void test_large_steps(void)
+{
+    static const float dts[2] = { 0x1.5b61bap-4f, 0x1.4e3fbcp-1f };
+    double worst = 0;
+    for (int m = VSR_ATT_EULER; m <= VSR_ATT_CONING3; m++)
+        for (int kind = 0; kind < 3; kind++) {
+            vsr_att s;
+            vsr_att_init(&s, vsr_quat_make(0x1.f0154ap-1f, 0.0f, 0.0f, 0.3f), (vsr_att_method)m);
+            vt_rng r = vt_rng_make(70u + (unsigned)(3 * m + kind));
+            for (int k = 0; k < 200; k++) {
+                float dt = dts[k & 1];
+                vsr_vec3 v = vsr_vec3_scale(vsr_vec3_make((float)vt_rng_uniform(&r, -1, 1), (float)vt_rng_uniform(&r, -1, 1),
+                                                          (float)vt_rng_uniform(&r, -1, 1)), 1.6f);
+                if (kind == 0) vsr_att_add_dtheta(&s, v);
+                else if (kind == 1) vsr_att_add_dtheta_dt(&s, v, dt);
+                else vsr_att_add_rate(&s, vsr_vec3_scale(v, 1.0f / dt), dt);
+                double e = norm_dev(vsr_att_get(&s));
+                if (e > worst) worst = e;
+            }
+            VT_CHECK(vsr_att_rejected(&s) == 0u);
+        }
+    /* The reproducer of docs/fuzz-findings.md. */
+    vsr_att s;
+    vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_RK4);
+    vsr_att_add_dtheta_dt(&s, vsr_vec3_make(0x1.0dbf48p+1f, 0x1.49c77ap+0f, 0.0f), 0x1.43bf72p-1f);
+    vsr_att_add_dtheta_dt(&s, vsr_vec3_make(-0x1.a36e2ep-13f, 0x1.0dbf48p+1f, 0x1.0dbf48p+1f), 0x1.af9874p-4f);
+    double e = norm_dev(vsr_att_get(&s));
+    if (e > worst) worst = e;
+    vt_measure("large_step_unit_err", worst, "abs");
+    VT_LE(worst, 4e-7);
+}
+
 void suite_att(void)
 {
+    test_large_steps();
     test_expm1();
     test_deriv();
     test_init();

@@ -15,7 +15,8 @@
  * Q(phi) - 1 (fmaf), which a constant rate would otherwise repeat every
  * sample (a 3e-8 scale error on the lean path). Renormalisation is additive
  * too (q += c q, a pure scaling, so it cannot turn the attitude): every
- * update for EULER and RK4, every VSR_ATT_RENORM_EVERY updates otherwise.
+ * update for EULER and RK4, every VSR_ATT_RENORM_EVERY updates otherwise,
+ * and after any update above 0.05 rad.
  *
  * Inputs are checked: a sample with a non-finite component, an increment
  * |dtheta| or |omega| dt above VSR_ATT_MAX_STEP, or a dt that is not a finite
@@ -109,8 +110,9 @@ void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt);
 void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt);
 
 /* q_nb at the time of the last accepted sample (w >= 0 not enforced; unit to
- * ~2e-7 for increments up to 0.05 rad per sample, to 5e-6 for increments
- * near VSR_ATT_MAX_STEP: fuzz finding F7, docs/fuzz-findings.md). Between whole update intervals of CONING2/3/RK4, and over the
+ * ~2e-7 for increments up to 0.05 rad per sample, to 4e-7 for any accepted
+ * increment: an update above 0.05 rad is renormalised at once, fuzz finding
+ * F7 in docs/fuzz-findings.md). Between whole update intervals of CONING2/3/RK4, and over the
  * provisional last rate interval of RECON_CUBIC, it is the committed attitude
  * propagated by the pending increments (their two-sample composition); that
  * propagation is recomputed, never accumulated. */
