@@ -16,6 +16,13 @@ enum { INPUT_NONE, INPUT_DTHETA, INPUT_RATE };
 
 /* Spacings h1/h2 close enough for the polynomial and coning weights. */
 static inline bool ratio_ok(float ratio) { return ratio >= 1.0f / RECON_RATIO && ratio <= RECON_RATIO; }
+/* Durations within 2^-20 (1e-6) of each other count as equal: exactly 1, no
+ * division. A node's microsecond intervals differ from sample to sample only
+ * by the ulp the float conversion carries on (1000 us is not a float), and
+ * the true ratio is 1; treating them as unequal cost 17 divisions a sample. */
+static inline bool same_dur(float a, float b) { return fabsf(a - b) <= b * 0x1p-20f; }
+static inline float dur_ratio(float num, float den) { return same_dur(num, den) ? 1.0f : num / den; }
+static inline bool is_one(float x) { return !(x < 1.0f || x > 1.0f); }
 
 static inline vsr_vec3 v3(float x, float y, float z) { return vsr_vec3_make(x, y, z); }
 static inline vsr_vec3 vmad(vsr_vec3 a, vsr_vec3 b, float k)   /* a + k b */
@@ -156,7 +163,7 @@ static inline vsr_vec3 coning2(vsr_vec3 a, vsr_vec3 b, float k)
 static void coning3_weights(float h1, float h2, float h3, float k[3])
 {
     k[0] = 27.0f / 40.0f; k[1] = 9.0f / 20.0f; k[2] = 27.0f / 40.0f;
-    if (!(h1 > 0.0f && h2 > 0.0f && h3 > 0.0f)) return;
+    if (!(h1 > 0.0f && h2 > 0.0f && h3 > 0.0f) || (same_dur(h1, h2) && same_dur(h3, h2))) return;
     float hb = (h1 + h2 + h3) * (1.0f / 3.0f);
     float u1 = h1 / hb, u2 = h2 / hb, u3 = h3 / hb;
     if (!(ratio_ok(u1) && ratio_ok(u2) && ratio_ok(u3))) return;   /* no meaningful coning weights */
@@ -266,7 +273,7 @@ static void feed(vsr_att *s, vsr_vec3 d, vsr_vec3 lo, float dur)
             /* equal intervals (the usual case: no division), else the
              * jitter-aware weight (h1 + h2)^2 / (6 h1 h2) */
             float h1 = s->dth_dur[0], k = 2.0f / 3.0f;
-            bool equal = !(h1 < dur || h1 > dur);
+            bool equal = same_dur(h1, dur);
             if (!(precise && (equal || ratio_ok(h1 / dur)))) {   /* the lean path: no division, no trig */
                 commit(s, vsr_rotvec_expm1(coning2(s->dth[0], d, k)));
                 break;
@@ -351,10 +358,13 @@ static vsr_vec3 interval_mean(const vsr_vec3 *a, vsr_vec3 b, vsr_vec3 c, const v
     vsr_vec3 d1bc = vsr_vec3_sub(c, b);
     vsr_vec3 in = vsr_vec3_scale(vsr_vec3_add(b, c), 0.5f);
     vsr_vec3 d2abc = v3(0.0f, 0.0f, 0.0f), d2bcd = d2abc;
-    if (a) d2abc = vsr_vec3_scale(vsr_vec3_sub(d1bc, vsr_vec3_scale(vsr_vec3_sub(b, *a), 1.0f / p)), 1.0f / (1.0f + p));
-    if (d) d2bcd = vsr_vec3_scale(vsr_vec3_sub(vsr_vec3_scale(vsr_vec3_sub(*d, c), 1.0f / r), d1bc), 1.0f / (1.0f + r));
+    bool eq = is_one(p) && is_one(r);   /* equal spacing: the weights are constants */
+    if (a) d2abc = vsr_vec3_scale(vsr_vec3_sub(d1bc, vsr_vec3_scale(vsr_vec3_sub(b, *a), eq ? 1.0f : 1.0f / p)),
+                                  eq ? 0.5f : 1.0f / (1.0f + p));
+    if (d) d2bcd = vsr_vec3_scale(vsr_vec3_sub(vsr_vec3_scale(vsr_vec3_sub(*d, c), eq ? 1.0f : 1.0f / r), d1bc),
+                                  eq ? 0.5f : 1.0f / (1.0f + r));
     if (a && d) {
-        vsr_vec3 d3 = vsr_vec3_scale(vsr_vec3_sub(d2bcd, d2abc), 1.0f / (1.0f + p + r));
+        vsr_vec3 d3 = vsr_vec3_scale(vsr_vec3_sub(d2bcd, d2abc), eq ? 1.0f / 3.0f : 1.0f / (1.0f + p + r));
         in = vmad(vmad(in, d2abc, -1.0f / 6.0f), d3, -(1.0f / 12.0f + p * (1.0f / 6.0f)));
     } else if (a) {
         in = vmad(in, d2abc, -1.0f / 6.0f);
@@ -391,7 +401,7 @@ static vsr_vec3 newest_mean(const vsr_att *s)
     const vsr_vec3 *w = s->w_hist;
     if (s->n_rate == 1u) return w[3];
     if (s->n_rate >= 3u) {
-        float p = s->dt_hist[1] / s->dt_hist[2];
+        float p = dur_ratio(s->dt_hist[1], s->dt_hist[2]);
         if (ratio_ok(p)) return interval_mean(&w[1], w[2], w[3], NULL, p, 1.0f);
     }
     return interval_mean(NULL, w[2], w[3], NULL, 1.0f, 1.0f);
@@ -403,11 +413,11 @@ static vsr_vec3 cubic_final_mean(const vsr_att *s)
 {
     const vsr_vec3 *w = s->w_hist;
     float h = s->dt_hist[1];
-    float r = s->dt_hist[2] / h, p = 1.0f;
+    float r = dur_ratio(s->dt_hist[2], h), p = 1.0f;
     const vsr_vec3 *d = ratio_ok(r) ? &w[3] : NULL;
     const vsr_vec3 *a = NULL;
     if (s->n_rate >= 4u) {
-        p = s->dt_hist[0] / h;
+        p = dur_ratio(s->dt_hist[0], h);
         if (ratio_ok(p)) a = &w[0];
     }
     return interval_mean(a, w[1], w[2], d, a ? p : 1.0f, d ? r : 1.0f);
@@ -422,14 +432,15 @@ static vsr_vec3 first_mean(const vsr_att *s)
 {
     const vsr_vec3 *w = s->w_hist + (s->n_rate == 2u ? 1 : 0);     /* w[1], w[2], w[3]: samples 1, 2, 3 */
     const float *dt = s->dt_hist + (s->n_rate == 2u ? 1 : 0);      /* dt[0] = t1 - t0, dt[1], dt[2] */
-    float p = dt[0] / dt[1];
+    float p = dur_ratio(dt[0], dt[1]);
     if (!ratio_ok(p)) return w[1];
     vsr_vec3 d1 = vsr_vec3_sub(w[2], w[1]);
     vsr_vec3 m = vmad(w[1], d1, -0.5f * p);
     if (s->n_rate == 2u) return m;
-    float r = dt[2] / dt[1];
+    float r = dur_ratio(dt[2], dt[1]);
     if (!ratio_ok(r)) return m;
-    vsr_vec3 d2 = vsr_vec3_scale(vsr_vec3_sub(vsr_vec3_scale(vsr_vec3_sub(w[3], w[2]), 1.0f / r), d1), 1.0f / (1.0f + r));
+    vsr_vec3 d2 = vsr_vec3_scale(vsr_vec3_sub(vsr_vec3_scale(vsr_vec3_sub(w[3], w[2]), is_one(r) ? 1.0f : 1.0f / r), d1),
+                                 is_one(r) ? 0.5f : 1.0f / (1.0f + r));
     return vmad(m, d2, p * (p * (1.0f / 3.0f) + 0.5f));
 }
 

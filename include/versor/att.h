@@ -94,7 +94,9 @@ void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta);
  * for integration intervals that jitter. CONING2 then uses T^2/(6 h1 h2) for
  * the 2/3, CONING3 the jitter-aware weights (see src/att.c), RK4 the linear
  * rate of unequal samples; the rounding of the update is compensated as on
- * the rate path. Costs a few divisions per update. */
+ * the rate path. Costs a few divisions per update when the durations differ;
+ * durations within 1e-6 of each other (relative) count as equal here and on
+ * the rate path, with the equal-duration weights and no division. */
 void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt);
 
 /* One rate sample omega_b (rad/s, body) measured at t[k], dt = t[k] - t[k-1]
