@@ -129,10 +129,27 @@ mca_rows() {
       /^\tsub\tsp, #/ { sub_ = 1 } /^\tadd\tsp, #/ { add_ = 1 }
       /\[sp|push|pop|stmdb\tsp|ldmia\tsp|vpush|vpop/ { used = 1 }
       END { if (sub_ && add_ && !used) printf "dead\t%s\n", k }' "$f"
-  done
+  done > "$D/mca/dead.tsv"
+  cat "$D/mca/dead.tsv"
+  # The same calls modelled without that pair: what the routine costs once
+  # the compiler drops it (as it does when it inlines the routine).
+  local kd nd sd
+  while IFS=$'\t' read -r _ kd; do
+    nd=0; sd=0
+    for f in "$D/mca/$kd".*.s; do
+      case "$f" in *.nodead.s) continue ;; esac
+      grep -v -P '^\t(sub|add)\tsp, #' "$f" > "${f%.s}.nodead.s"
+      c=$("$MCA" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "${f%.s}.nodead.s" 2>/dev/null |
+          gawk '/^Total Cycles:/ { print $3 }')
+      [ -n "$c" ] || { sd=; break; }
+      sd=$((sd + c)); nd=$((nd + 1))
+    done
+    [ -n "$sd" ] && [ "$nd" -gt 0 ] && printf 'nodead\t%s\t%s\n' "$kd" "$(gawk -v s="$sd" -v n="$nd" 'BEGIN { printf "%.1f", s / n }')"
+  done < "$D/mca/dead.tsv"
   while IFS=$'\t' read -r _ k calls ins; do
     sum=0; max=0
     for f in "$D/mca/$k".*.s; do
+      case "$f" in *.nodead.s) continue ;; esac
       c=$(gawk '/^Total Cycles:/ { print $3 }' "$f.out")
       [ -n "$c" ] || { sum=; break; }
       sum=$((sum + c)); [ "$c" -gt "$max" ] && max=$c
@@ -212,6 +229,7 @@ TXT
   $1 == "base"  { bins[$2] = $3; next }
   $1 == "bytes" { bytes[$2] = $3; next }
   $1 == "dead"  { dead[trow[$2]] = 1; next }
+  $1 == "nodead" { nodead[trow[$2]] = $3; next }
   $1 == "unit"  { unit[$2] = $3; next }
   function f1(x) { return x == "" ? "-" : sprintf("%.1f", x) }
   # A host figure as "min / median" of the blocks; node rows net of the encoding baseline.
@@ -288,7 +306,8 @@ TXT
     worst = (r in tmax) && tmax[r] != "" && tcalls[r] > 0 ? (r ~ /^att_/ ? "-" : tmax[r]) : "?"
     if (worst != "-" && (worst == "?" || worst + 0 > cmax)) ok = "NO"
     note = ""
-    if (r in dead) note = "2 of the instructions are a dead `sub sp`/`add sp` pair gcc 12 leaves around by-value float aggregates (gone when inlined)"
+    if (r in dead) note = "2 of the instructions are a dead `sub sp`/`add sp` pair gcc 12 leaves around by-value float aggregates (gone when inlined)" \
+                          ((r in nodead) ? "; the same calls without it: " f1(ins - 2) " instructions, " nodead[r] " cycles (llvm-mca)" : "")
     if (r == "quat_normalize") note = (note == "" ? "" : note "; ") "accuracy: " \
       ((r in unit) ? unit[r] " eps (make test-target, normalize_unit_err)" : "run make test-target for the measured error")
     printf "| %s | %s | %s | %s | %s | %s | %s |\n", r, text, f1(ins), f1(cyc), worst, ok, note
