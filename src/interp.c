@@ -2,8 +2,25 @@
 #include "versor/interp.h"
 #include "versor/vec3.h"
 
-/* Below this 4-D angle the slerp weights use their series (exact to float). */
+/* Below this 4-D angle the slerp weights use their series (exact to float
+ * for t in [0, 1]). */
 #define SLERP_SERIES_MAX 1e-3f
+
+/* Extrapolation (t outside [0, 1]): a cos(t th) + u sin(t th), u the unit
+ * tangent at a towards b on the 4-sphere. Constant rate for any t, with no
+ * weights to cancel ((1 - t) a + t b would lose |t| eps, and the weights'
+ * series is only good for |t| <= 1). The tangent b - (a.b) a is formed from
+ * d = b - a, exact for nearby inputs (Sterbenz), as d - (a.d) a. */
+static vsr_quat slerp_extrapolate(vsr_quat a, vsr_quat b, float t)
+{
+    vsr_quat d = vsr_quat_sub(b, a);
+    vsr_quat perp = vsr_quat_sub(d, vsr_quat_scale(a, vsr_quat_dot(a, d)));
+    float sn = vsr_quat_norm(perp);                  /* sin th, full relative precision */
+    if (!(sn > 0.0f)) return a;
+    float tt = t * atan2f(sn, vsr_quat_dot(a, b));   /* th in [0, pi/2] */
+    vsr_quat u = vsr_quat_normalize(perp);           /* rescales a subnormal tangent exactly */
+    return vsr_quat_normalize(vsr_quat_add(vsr_quat_scale(a, cosf(tt)), vsr_quat_scale(u, sinf(tt))));
+}
 
 vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t)
 {
@@ -11,6 +28,7 @@ vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t)
     a = vsr_quat_normalize(a);
     b = vsr_quat_normalize(b);
     if (vsr_quat_dot(a, b) < 0.0f) b = vsr_quat_scale(b, -1.0f);    /* shorter arc */
+    if (!(t >= 0.0f && t <= 1.0f)) return slerp_extrapolate(a, b, t);
     /* Angle between a and b on the 4-sphere, accurate when they nearly agree
      * (acos of the dot product is not). */
     float th = 2.0f * atan2f(vsr_quat_norm(vsr_quat_sub(a, b)), vsr_quat_norm(vsr_quat_add(a, b)));

@@ -26,6 +26,29 @@ static void test_slerp_bound(void)
     VT_LE(wunit, 2);
 }
 
+/* t outside [0, 1]: constant rate for any t (the weights (1 - t) a + t b
+ * cancel at large |t|, and their small-angle series holds for |t| <= 1 only).
+ * The error is measured in units of eps (1 + |t|): the inputs' own rounding
+ * (an ulp across the arc, at any angle) is carried |t| times. */
+static void test_slerp_extrapolate(void)
+{
+    static const float ts[] = { -1e6f, -1000.0f, -3.0f, -1.0f, -1e-3f, 1.001f, 1.5f, 2.0f, 10.0f, 100.0f, 1000.0f, 1e6f };
+    vt_rng r = vt_rng_make(33);
+    double worst = 0;
+    for (int n = 0; n < 2000; n++) {
+        vsr_quat a = draw_unit_quat(&r), b = draw_unit_quat(&r);
+        if (n % 3 == 1) b = vsr_quat_normalize(vsr_quat_add(a, vsr_quat_scale(draw_quat(&r, 1), 1e-3f)));   /* close */
+        if (n % 3 == 2) b = vsr_quat_mul(a, vsr_quat_from_rotvec(vsr_vec3_make(0, 0, 1.999e-3f)));   /* 4-D angle just under the series limit */
+        for (size_t k = 0; k < sizeof ts / sizeof ts[0]; k++) {
+            double e = rq_dist_sign(vsr_quat_slerp(a, b, ts[k]), rq_slerp(rq_of(a), rq_of(b), ts[k]));
+            double rel = e / (EPS * (1.0 + fabs((double)ts[k])));
+            if (rel > worst) worst = rel;
+        }
+    }
+    vt_measure("slerp_extrapolate_err", worst, "eps (1 + |t|)");
+    VT_LE(worst, 8);
+}
+
 static void test_slerp_corners(void)
 {
     vsr_quat a = vsr_quat_normalize(vsr_quat_make(0.3f, -0.5f, 0.7f, 0.1f));
@@ -126,6 +149,7 @@ static void test_interp_seed(void)
 void suite_interp(void)
 {
     test_slerp_bound();
+    test_slerp_extrapolate();
     test_slerp_corners();
     test_nlerp();
     test_interp_seed();

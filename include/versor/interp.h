@@ -7,8 +7,9 @@
 /* Spherical linear interpolation from a (t = 0) to b (t = 1) along the
  * shorter arc (b is negated when a.b < 0), constant angular rate in t.
  * Unit result for any finite inputs (they are normalised); t outside [0, 1]
- * extrapolates. Nearly equal inputs use a series, antipodal ones (b = -a)
- * give a. Non-finite input -> identity. */
+ * extrapolates at the same rate (error about (1 + |t|) eps: the inputs'
+ * rounding is carried |t| times). Nearly equal inputs use a series,
+ * antipodal ones (b = -a) give a. Non-finite input -> identity. */
 vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t);
 
 /* Normalised linear interpolation along the shorter arc: cheaper than slerp,
