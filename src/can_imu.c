@@ -131,7 +131,7 @@ size_t vsr_can_encode_classic(const vsr_can_ids *ids, const vsr_imu_sample *s, v
 {
     uint32_t base = ids->classic_base;
     uint8_t counter = (uint8_t)(s->counter % VSR_CAN_COUNTER_MOD);
-    unsigned flags = (s->flags & VSR_IMU_F_MASK) | (s->has_mag ? VSR_IMU_F_MAG : 0u);
+    unsigned flags = (s->flags & VSR_IMU_F_MASK & ~VSR_IMU_F_MAG) | (s->has_mag ? VSR_IMU_F_MAG : 0u);
 
     vsr_can_frame *t = &out[0];
     frame_clear(t, base + VSR_CAN_MSG_TIME, VSR_CAN_CLASSIC_LEN, 0);

@@ -135,7 +135,7 @@ static void classic_round_trip(void)
     for (int t = 0; t < 2000; t++) {
         vsr_imu_sample s = rate_sample((uint32_t)vt_rng_u64(&r), &r);
         s.time_us = vt_rng_u64(&r);
-        s.flags = (uint8_t)(vt_rng_u64(&r) & 0x0Eu);
+        s.flags = (uint8_t)(vt_rng_u64(&r) & 0x0Fu);   /* F_MAG too: the wire's follows has_mag */
         s.has_mag = (t % 3) == 0;
         s.mag_b = vrand(&r, 300.0);
         vsr_can_frame f[4];
@@ -145,7 +145,7 @@ static void classic_round_trip(void)
             vsr_can_msg m;
             if (vsr_can_decode(&ids, &f[k], &m) != VSR_CAN_OK || m.type != k || m.counter != s.counter) { bad++; continue; }
             if (k == 0) {
-                unsigned fl = s.flags | (s.has_mag ? VSR_IMU_F_MAG : 0u);
+                unsigned fl = (s.flags & ~VSR_IMU_F_MAG) | (s.has_mag ? VSR_IMU_F_MAG : 0u);
                 if (m.time_us != (uint32_t)s.time_us || m.seq != (uint16_t)s.seq || m.flags != fl) bad++;
                 continue;
             }
@@ -174,7 +174,7 @@ static void fd_round_trip(void)
         vsr_imu_sample s = delta_sample((uint32_t)vt_rng_u64(&r), &r);
         s.time_us = vt_rng_u64(&r);
         s.counter = (uint8_t)vt_rng_u64(&r);
-        s.flags = (uint8_t)(vt_rng_u64(&r) & 0x0Eu);
+        s.flags = (uint8_t)(vt_rng_u64(&r) & 0x0Fu);
         s.has_mag = (t % 2) == 0;
         s.mag_b = vrand(&r, 320.0);
         vsr_can_frame f;
@@ -183,7 +183,7 @@ static void fd_round_trip(void)
         if (vsr_can_decode(&ids, &f, &m) != VSR_CAN_OK || m.type != VSR_CAN_MSG_FD) { bad++; continue; }
         const vsr_imu_sample *d = &m.fd;
         unsigned wantv = VSR_IMU_VALID_GYRO | VSR_IMU_VALID_ACCEL | (s.has_mag ? VSR_IMU_VALID_MAG : 0u);
-        unsigned wantf = s.flags | (s.has_mag ? VSR_IMU_F_MAG : 0u);
+        unsigned wantf = (s.flags & ~VSR_IMU_F_MAG) | (s.has_mag ? VSR_IMU_F_MAG : 0u);
         if (d->kind != VSR_IMU_DELTA || d->time_us != s.time_us || d->seq != s.seq || d->counter != s.counter ||
             d->flags != wantf || d->valid != wantv || d->clip != 0 || d->has_mag != s.has_mag || !d->has_temp) bad++;
         for (int i = 0; i < 3; i++) {

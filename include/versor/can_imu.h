@@ -153,7 +153,9 @@ vsr_imu_sample vsr_imu_sample_default(vsr_imu_kind kind);
 
 /* ---- Encoders --------------------------------------------------------- */
 
-/* Quantisation (both encodings): raw = round(value / LSB), saturating at
+/* Quantisation (both encodings): raw = round(value * (1/LSB)), the
+ * reciprocal a float constant (so a value within 1e-7 of a half-way point
+ * may round to the other neighbour than round(value / LSB)), saturating at
  * +-32767 (int16) or +-2147483647 (int32), never -32768 (the FD "no mag"
  * marker). A saturated axis sets its clip bit (added to s->clip). A NaN axis
  * encodes as 0 and clears the valid bit of its vector; +-Inf saturates with the
@@ -161,7 +163,7 @@ vsr_imu_sample vsr_imu_sample_default(vsr_imu_kind kind);
  * Clip bits already set in s->clip are sent as given. */
 
 /* One classic sample -> frames TIME, GYRO, ACCEL (+ MAG when s->has_mag, which
- * also sets VSR_IMU_F_MAG in TIME), in that order (identifier order, as CAN
+ * also sets VSR_IMU_F_MAG in TIME; s->flags' own F_MAG bit is ignored, as in FD), in that order (identifier order, as CAN
  * arbitration sends them). The wire keeps counter % 15, seq & 0xFFFF,
  * time_us & 0xFFFFFFFF, flags & 0x0F. Returns the number of frames (3 or 4);
  * out must hold VSR_CAN_CLASSIC_MAX_FRAMES. */
