@@ -350,11 +350,11 @@ int main(int argc, char **argv)
            c->frames_rx, c->frames_used, c->frames_pending, vsr_can_asm_rejected(c));
     printf("node.err_frames=%u\nnode.rtr_frames=%u\nnode.unknown_id=%u\nnode.wrong_format=%u\nnode.bad_len=%u\n"
            "node.bad_crc=%u\nnode.bad_counter=%u\nnode.duplicates=%u\nnode.incomplete_frames=%u\n"
-           "node.incomplete_samples=%u\nnode.asm_samples_ok=%u\nnode.counter_jumps=%u\nnode.mag_late=%u\n"
-           "node.queue_overruns=%u\n",
+           "node.incomplete_samples=%u\nnode.asm_samples_ok=%u\nnode.counter_jumps=%u\nnode.counter_skipped=%u\n"
+           "node.mag_late=%u\nnode.queue_overruns=%u\n",
            c->err_frames, c->rtr_frames, c->unknown_id, c->wrong_format, c->bad_len, c->bad_crc, c->bad_counter,
            c->duplicates, c->incomplete_frames, c->incomplete_samples, c->samples_ok, c->counter_jumps,
-           c->mag_late, c->queue_overruns);
+           c->counter_skipped, c->mag_late, c->queue_overruns);
     printf("node.samples_in=%u\nnode.samples_ok=%u\nnode.samples_lost=%u\nnode.dup_samples=%u\n"
            "node.time_backwards=%u\nnode.samples_invalid=%u\nnode.samples_clipped=%u\nnode.gaps_bridged=%u\n"
            "node.gaps_long=%u\nnode.invalid_periods=%u\nnode.stale_events=%u\nnode.resyncs=%u\n"

@@ -8,7 +8,9 @@
 #include "vec3.h"
 
 /* v_a = u v_b u^-1 (seed 3.3), u = q_ab unit. As t = 2 u_v x v,
- * v' = v + w t + u_v x t: 15 multiply-adds. A non-unit u also scales by |u|^2. */
+ * v' = v + w t + u_v x t: 15 multiply-adds. The form assumes |u| = 1: a
+ * non-unit u gives v + |u|^2 (R v - v), R the rotation of u / |u| (not
+ * R v = u v u^-1, nor u v conj(u) = |u|^2 R v): normalise first. */
 VSR_INLINE vsr_vec3 vsr_quat_rotate(vsr_quat u, vsr_vec3 v)
 {
     vsr_vec3 uv = vsr_quat_ve(u);
@@ -30,8 +32,10 @@ vsr_quat vsr_quat_from_rotvec(vsr_vec3 a);
  * follows u_v). u need not be unit. Zero or non-finite u -> zero vector. */
 vsr_vec3 vsr_quat_to_rotvec(vsr_quat u);
 
-/* Rotation by `angle` rad about `axis` (any length). Zero or non-finite axis
- * or angle -> identity. */
+/* Rotation by `angle` rad about `axis` (any length): cos(angle/2) +
+ * sin(angle/2) axis/|axis|, so w >= 0 only for |angle| <= pi (beyond, the
+ * same rotation with w < 0, as the angle asks). Zero or non-finite axis or
+ * angle -> identity. */
 vsr_quat vsr_quat_from_axis_angle(vsr_vec3 axis, float angle);
 
 /* The direction cosine matrix of a unit u = q_ab: M v_b == vsr_quat_rotate(u, v_b),
@@ -49,8 +53,8 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
 
 /* The quaternion of a rotation matrix M (w >= 0) by Shepperd's method alone,
  * for an M known to be orthonormal (from vsr_quat_to_mat3, or kept so by the
- * caller): as accurate as vsr_quat_from_mat3 on such an M at under half the
- * cost, with no correction. Any other M gives a finite quaternion that is
+ * caller): a few eps from the exact quaternion of such an M (unit tests: 2.0
+ * eps, from_mat3 1.4), at about half the cost, with no correction. Any other M gives a finite quaternion that is
  * neither unit nor the nearest rotation (|q| is off by about the defect
  * |M^T M - I|; a zero M gives (0, 1/2, 0, 0)): use vsr_quat_from_mat3 there.
  * A non-finite M, or one whose entries overflow when summed -> identity. */
