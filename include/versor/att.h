@@ -128,8 +128,9 @@ uint32_t vsr_att_accepted(const vsr_att *s);
 bool vsr_att_q0_valid(const vsr_att *s);
 
 /* Q(phi) - 1 = [-2 sin^2(|phi|/4), (sin(|phi|/2)/|phi|) phi] (seed 4.3's Q,
- * minus one): the increment the additive update adds, to full relative
- * precision in both parts (series below 0.3 rad, no division or trig there).
+ * minus one): the increment the additive update adds, with no cancellation
+ * in either part: a relative error of a few ulp (8 at the most seen, near
+ * |phi| = 1 and 5; series below 0.3 rad, no division or trig there).
  * A non-finite phi, or one whose |phi|^2 overflows, gives 0 (no rotation). */
 vsr_quat vsr_rotvec_expm1_large(vsr_vec3 phi);
 VSR_INLINE vsr_quat vsr_rotvec_expm1(vsr_vec3 phi)

@@ -13,13 +13,16 @@
 vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t);
 
 /* Normalised linear interpolation along the shorter arc: cheaper than slerp,
- * same end points, non-constant rate. Unit result; degenerate -> a. */
+ * same end points, non-constant rate; t outside [0, 1] takes the same
+ * formula (1 - t) a + t b. Unit result; degenerate (a zero or non-finite
+ * combination, e.g. from FLT_MAX inputs) -> a normalised. */
 vsr_quat vsr_quat_nlerp(vsr_quat a, vsr_quat b, float t);
 
 /* The seed's 4.5 construction for unit U10, U20 (0-frame to 1- and 2-frames):
  * with U21 = conj(U10) U20 = cos(phi21) + u21 sin(phi21), returns U_x0 = U10 (cos(phi) + u21 sin(phi)),
  * the point at quaternion angle `phi` (half the rotation angle, 0..phi21)
- * along the great circle from U10 to U20; phi is clamped to [0, phi21]. No shortest-arc flip (the seed's
+ * along the great circle from U10 to U20; phi is clamped to [0, phi21] (a
+ * non-finite phi gives U10). No shortest-arc flip (the seed's
  * form); vsr_quat_slerp is the usual shortest-path interface. */
 vsr_quat vsr_quat_interp_seed(vsr_quat u10, vsr_quat u20, float phi);
 

@@ -23,8 +23,10 @@ VSR_INLINE vsr_vec3 vsr_quat_rotate_inv(vsr_quat u, vsr_vec3 v)
 { return vsr_quat_rotate(vsr_quat_conj(u), v); }
 
 /* The seed's Q(a) = cos(a/2) + sin(a/2) a_hat (4.3): rotation by |a| about a.
- * Full relative precision from |a| = 1e-38 up (series below 0.3 rad);
- * non-finite a, or |a| beyond FLT_MAX -> identity. w >= 0 only for |a| <= pi. */
+ * Full relative precision from |a| = 1e-38 up (series below 0.3 rad); past a
+ * few rad the error grows as |a| eps, the rounding of the angle itself (7 ulp
+ * at |a| = 8, 20 at 25). Non-finite a, or |a| beyond FLT_MAX -> identity.
+ * w >= 0 only for |a| <= pi. */
 vsr_quat vsr_quat_from_rotvec(vsr_vec3 a);
 
 /* The seed's Q^-1(u) = 2 atan(|u_v| / u_r) u_hat (4.3), taking the short way:
