@@ -171,8 +171,9 @@ size_t vsr_can_encode_classic(const vsr_can_ids *ids, const vsr_imu_sample *s, v
 /* One FD sample -> one 48-byte IMU_SAMPLE_FD frame (VSR_CAN_FLAG_FD | BRS).
  * Uses dtheta_b, dvel_b, mag_b (when has_mag), temp_c (0 when !has_temp),
  * counter & 0xFF, the u32 seq and the u64 time. The FD frame has no mag
- * valid or clip bit: a mag with a NaN axis is sent as "no mag" (0x8000), and
- * a saturated mag axis is sent at +-32767 without a clip bit. */
+ * valid or clip bit: a mag with a NaN axis, or with VSR_IMU_VALID_MAG clear,
+ * is sent as "no mag" (0x8000), and a saturated mag axis is sent at +-32767
+ * without a clip bit. */
 void   vsr_can_encode_fd(const vsr_can_ids *ids, const vsr_imu_sample *s, vsr_can_frame *out);
 /* Recomputes the CRC of a classic (8-byte) or FD (48-byte) frame in place,
  * after a deliberate edit (fault injection, tests). Other lengths: unchanged. */
