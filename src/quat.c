@@ -117,5 +117,15 @@ float vsr_quat_angle(vsr_quat u)
 
 float vsr_quat_angle_between(vsr_quat a, vsr_quat b)
 {
-    return vsr_quat_angle(vsr_quat_mul(vsr_quat_conj(a), b));
+    vsr_quat e = vsr_quat_mul(vsr_quat_conj(a), b);
+    float m = max_abs4(e);
+    /* |a| |b| out of float's comfortable range (the product overflows, or
+     * underflows and loses digits; NaN m: non-finite input): the same
+     * product of a and b scaled by powers of two, when both are usable. */
+    if (!(m >= 0x1p-100f && m <= 0x1p100f) && vsr_quat_is_finite(a) && vsr_quat_is_finite(b) &&
+        max_abs4(a) > 0.0f && max_abs4(b) > 0.0f) {
+        int ea, eb;
+        e = vsr_quat_mul(vsr_quat_conj(scale_to_unit_range(a, &ea)), scale_to_unit_range(b, &eb));
+    }
+    return vsr_quat_angle(e);
 }

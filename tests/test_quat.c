@@ -207,6 +207,13 @@ static void test_angle(void)
     vsr_quat t = vsr_quat_from_rotvec(vsr_vec3_make(0, 0, 1e-6f));
     VT_NEAR(vsr_quat_angle(t) / 1e-6, 1.0, 4 * EPS);
     VT_NEAR(vsr_quat_angle(vsr_quat_scale(t, -3.0f)) / 1e-6, 1.0, 4 * EPS);
+    /* non-unit inputs of any scale: the product of 1e20s overflows and of
+     * 1e-25s underflows; both still give the 1 rad between them */
+    vsr_quat a = draw_unit_quat(&r), b = vsr_quat_mul(a, vsr_quat_from_rotvec(vsr_vec3_make(0.6f, 0, -0.8f)));
+    static const float scales[][2] = { { 1e20f, 1e20f }, { 1e-25f, 1e-25f }, { 3e38f, 1e-38f }, { 1e-38f, 2.0f }, { 7.0f, 1.0f } };
+    for (int k = 0; k < 5; k++)
+        VT_NEAR(vsr_quat_angle_between(vsr_quat_scale(a, scales[k][0]), vsr_quat_scale(b, scales[k][1])), 1.0, 8 * EPS);
+    VT_NEAR(vsr_quat_angle_between(vsr_quat_make(0, 0, 0, 0), b), 0, 0);   /* zero -> 0 */
 }
 
 static void test_parallel_perpendicular(void)

@@ -119,10 +119,9 @@ bool vsr_quat_perpendicular(vsr_quat p, vsr_quat q, float tol);
 /* Rotation angle of u, 2 atan2(|ve|, |re|), in [0, pi]; u need not be unit.
  * Zero -> 0; non-finite -> pi (the largest angle, so error monitors fail safe). */
 float vsr_quat_angle(vsr_quat u);
-/* Angle of the rotation a^-1 b, in [0, pi]: the attitude error between them,
- * for unit a, b (any scales whose product |a| |b| is a normal float work
- * too; beyond that the product overflows to pi or underflows to 0).
- * Non-finite input -> pi. */
+/* Angle of the rotation a^-1 b, in [0, pi]: the attitude error between them.
+ * a, b need not be unit (any finite scale, 1e-38 to FLT_MAX). A zero input
+ * -> 0; non-finite input -> pi. */
 float vsr_quat_angle_between(vsr_quat a, vsr_quat b);
 
 #endif
