@@ -115,17 +115,21 @@ float vsr_quat_angle(vsr_quat u)
     return 2.0f * atan2f(vsr_vec3_norm(vsr_quat_ve(s)), fabsf(s.w));
 }
 
+/* An input far from unit scale (beyond 2^+-50) is normalised first, so that
+ * the product neither overflows to pi nor underflows to 0; normalize
+ * rescales any finite scale exactly. Non-finite inputs stay as they are. */
+#if defined(__GNUC__)
+__attribute__((noinline))   /* one copy for both inputs: the check is rare to pass */
+#endif
+static vsr_quat unit_scale(vsr_quat q)
+{
+    float m = max_abs4(q);
+    if (!(m >= 0x1p-50f && m <= 0x1p50f) && m > 0.0f && vsr_quat_is_finite(q))
+        return vsr_quat_normalize_scaled(q.w, q.x, q.y, q.z);
+    return q;
+}
+
 float vsr_quat_angle_between(vsr_quat a, vsr_quat b)
 {
-    vsr_quat e = vsr_quat_mul(vsr_quat_conj(a), b);
-    float m = max_abs4(e);
-    /* |a| |b| out of float's comfortable range (the product overflows, or
-     * underflows and loses digits; NaN m: non-finite input): the same
-     * product of a and b scaled by powers of two, when both are usable. */
-    if (!(m >= 0x1p-100f && m <= 0x1p100f) && vsr_quat_is_finite(a) && vsr_quat_is_finite(b) &&
-        max_abs4(a) > 0.0f && max_abs4(b) > 0.0f) {
-        int ea, eb;
-        e = vsr_quat_mul(vsr_quat_conj(scale_to_unit_range(a, &ea)), scale_to_unit_range(b, &eb));
-    }
-    return vsr_quat_angle(e);
+    return vsr_quat_angle(vsr_quat_mul(vsr_quat_conj(unit_scale(a)), unit_scale(b)));
 }
