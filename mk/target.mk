@@ -80,4 +80,36 @@ test-target-canary: $(TGT)/canary/fail.elf $(TGT)/canary/fault.elf | qemu-deps
 	    echo "target canary: $$name run exited $$s (want $$want) or lacks '$$text':"; cat $(TGT)/canary/$$name.log; exit 1; fi; \
 	  echo "target canary: a deliberate $$name exits $$s with '$$text'"; done
 
-TEST_TARGETS += test-target
+# The same runner on an emulated Cortex-M7 (QEMU mps2-an500: the AN386 memory
+# map, so the same linker script and start-up code), built as make cross
+# builds the M7 (fpv5-sp-d16: the M7's single-precision FPU and its own
+# instruction selection), with the library's and the tests' own flags.
+M7_ARCH      := -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
+QEMU_M7      := $(subst mps2-an386,mps2-an500,$(QEMU_M4F))
+TGT_M7       := $(BUILD)/target-m7
+TGT_M7_LIB   := $(patsubst src/%.c,$(TGT_M7)/lib/%.o,$(LIB_SRCS))
+TGT_M7_TESTS := $(patsubst tests/%.c,$(TGT_M7)/tests/%.o,$(TGT_UNIT_SRCS) $(TGT_SUPPORT))
+TGT_M7_UNIT  := $(TGT_M7)/unit.elf
+
+$(TGT_M7)/lib/%.o: src/%.c $(wildcard include/versor/*.h) mk/target.mk | arm-deps
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M7_ARCH) $(LIB_FLAGS) $(OPT) $(TGT_SECTIONS) $(CPPFLAGS) -c $< -o $@
+$(TGT_M7)/tests/%.o: tests/%.c $(BUILD)/tests/suites.def $(wildcard tests/*.h tests/target/*.h include/versor/*.h) | arm-deps
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M7_ARCH) $(TEST_CFLAGS) $(OPT) $(TGT_SECTIONS) -c $< -o $@
+$(TGT_M7_UNIT): $(TGT_M7_TESTS) $(TGT_M7_LIB) tests/target/mps2-an386.ld
+	$(ARM_CC) $(subst $(M4F_ARCH),$(M7_ARCH),$(TGT_LDFLAGS)) -o $@ $(TGT_M7_TESTS) $(TGT_M7_LIB) -lm
+
+.PHONY: test-target-m7
+test-target-m7: $(TGT_M7_UNIT) | qemu-deps
+	@echo "target: $(TGT_M7_UNIT) on qemu-system-arm -M mps2-an500 (Cortex-M7)"
+	@start=$$(date +%s.%N); \
+	timeout $(QEMU_TIMEOUT) $(QEMU_M7) -kernel $(TGT_M7_UNIT) > $(TGT_M7)/unit.log 2>&1; \
+	status=$$?; \
+	awk -v s=$$status -v a=$$start -v b=$$(date +%s.%N) \
+	  'BEGIN { printf "target-m7: QEMU ran %.1f s, exit status %d%s\n", b - a, s, s == 124 ? " (timeout)" : "" }'; \
+	grep '^FAIL' $(TGT_M7)/unit.log || true; \
+	tail -n 1 $(TGT_M7)/unit.log; \
+	exit $$status
+
+TEST_TARGETS += test-target test-target-m7
