@@ -71,45 +71,71 @@ $(TGT)/canary/fail.elf $(TGT)/canary/fault.elf: $(CANARY_SRCS) $(TGT)/canary/sui
 	$(ARM_CC) $(M4F_ARCH) $(TEST_CFLAGS:-I$(BUILD)/tests=-I$(TGT)/canary) $(OPT) \
 	  $(if $(findstring fault,$(@F)),-DCANARY_FAULT) $(TGT_LDFLAGS) -o $@ $(CANARY_SRCS) -lm
 
-.PHONY: test-target-canary
-test-target-canary: $(TGT)/canary/fail.elf $(TGT)/canary/fault.elf | qemu-deps
-	@for c in fail:1:'1 passed, 1 failed' fault:3:'FAULT: exception taken'; do \
-	  name=$${c%%:*}; rest=$${c#*:}; want=$${rest%%:*}; text=$${rest#*:}; \
-	  timeout 60 $(QEMU_M4F) -kernel $(TGT)/canary/$$name.elf > $(TGT)/canary/$$name.log 2>&1; s=$$?; \
-	  if [ $$s -ne $$want ] || ! grep -q "$$text" $(TGT)/canary/$$name.log; then \
-	    echo "target canary: $$name run exited $$s (want $$want) or lacks '$$text':"; cat $(TGT)/canary/$$name.log; exit 1; fi; \
+# $(call canary_run,DIR,QEMU command): runs DIR/fail.elf and DIR/fault.elf.
+canary_run = for c in fail:1:'1 passed, 1 failed' fault:3:'FAULT: exception taken'; do \
+	  name=$${c%%:*}; rest=$${c\#*:}; want=$${rest%%:*}; text=$${rest\#*:}; \
+	  timeout 60 $(2) -kernel $(1)/$$name.elf > $(1)/$$name.log 2>&1; s=$$?; \
+	  if [ $$s -ne $$want ] || ! grep -q "$$text" $(1)/$$name.log; then \
+	    echo "target canary: $$name run exited $$s (want $$want) or lacks '$$text':"; cat $(1)/$$name.log; exit 1; fi; \
 	  echo "target canary: a deliberate $$name exits $$s with '$$text'"; done
 
+.PHONY: test-target-canary
+test-target-canary: $(TGT)/canary/fail.elf $(TGT)/canary/fault.elf | qemu-deps
+	@$(call canary_run,$(TGT)/canary,$(QEMU_M4F))
+
 # The same runner on an emulated Cortex-M7 (QEMU mps2-an500: the AN386 memory
-# map, so the same linker script and start-up code), built as make cross
-# builds the M7 (fpv5-sp-d16: the M7's single-precision FPU and its own
-# instruction selection), with the library's and the tests' own flags.
-M7_ARCH      := -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
-QEMU_M7      := $(subst mps2-an386,mps2-an500,$(QEMU_M4F))
-TGT_M7       := $(BUILD)/target-m7
-TGT_M7_LIB   := $(patsubst src/%.c,$(TGT_M7)/lib/%.o,$(LIB_SRCS))
-TGT_M7_TESTS := $(patsubst tests/%.c,$(TGT_M7)/tests/%.o,$(TGT_UNIT_SRCS) $(TGT_SUPPORT))
-TGT_M7_UNIT  := $(TGT_M7)/unit.elf
+# map, so the same linker script) and Cortex-M33 (mps2-an505, running secure:
+# the same script moved to the secure aliases of its SSRAM, code at
+# 0x10000000 and data at 0x38000000), built as make cross builds them, with
+# the library's and the tests' own flags and the same start-up code.
+M7_ARCH    := -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
+M33_ARCH   := -mcpu=cortex-m33 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
+M7_MACHINE := mps2-an500
+M33_MACHINE := mps2-an505
+M7_LD      := tests/target/mps2-an386.ld
+M33_LD     := $(BUILD)/target-m33/mps2-an505.ld
 
-$(TGT_M7)/lib/%.o: src/%.c $(wildcard include/versor/*.h) mk/target.mk | arm-deps
+$(M33_LD): tests/target/mps2-an386.ld mk/target.mk
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M7_ARCH) $(LIB_FLAGS) $(OPT) $(TGT_SECTIONS) $(CPPFLAGS) -c $< -o $@
-$(TGT_M7)/tests/%.o: tests/%.c $(BUILD)/tests/suites.def $(wildcard tests/*.h tests/target/*.h include/versor/*.h) | arm-deps
-	@mkdir -p $(@D)
-	$(ARM_CC) $(M7_ARCH) $(TEST_CFLAGS) $(OPT) $(TGT_SECTIONS) -c $< -o $@
-$(TGT_M7_UNIT): $(TGT_M7_TESTS) $(TGT_M7_LIB) tests/target/mps2-an386.ld
-	$(ARM_CC) $(subst $(M4F_ARCH),$(M7_ARCH),$(TGT_LDFLAGS)) -o $@ $(TGT_M7_TESTS) $(TGT_M7_LIB) -lm
+	sed -e 's/ORIGIN = 0x00000000, LENGTH = 4M/ORIGIN = 0x10000000, LENGTH = 4M/' \
+	    -e 's/ORIGIN = 0x20000000, LENGTH = 4M/ORIGIN = 0x38000000, LENGTH = 2M/' $< > $@
+	@[ $$(grep -c 'ORIGIN = 0x10000000\|ORIGIN = 0x38000000' $@) -eq 2 ] || \
+	  { echo "$@: the MEMORY lines of $< changed; update this rule"; rm -f $@; exit 1; }
 
-.PHONY: test-target-m7
-test-target-m7: $(TGT_M7_UNIT) | qemu-deps
-	@echo "target: $(TGT_M7_UNIT) on qemu-system-arm -M mps2-an500 (Cortex-M7)"
-	@start=$$(date +%s.%N); \
-	timeout $(QEMU_TIMEOUT) $(QEMU_M7) -kernel $(TGT_M7_UNIT) > $(TGT_M7)/unit.log 2>&1; \
-	status=$$?; \
-	awk -v s=$$status -v a=$$start -v b=$$(date +%s.%N) \
-	  'BEGIN { printf "target-m7: QEMU ran %.1f s, exit status %d%s\n", b - a, s, s == 124 ? " (timeout)" : "" }'; \
-	grep '^FAIL' $(TGT_M7)/unit.log || true; \
-	tail -n 1 $(TGT_M7)/unit.log; \
-	exit $$status
+# $(1): m7 or m33, $(2): its upper-case variable prefix.
+define TARGET_CPU_RULES
+TGT_$(2)       := $(BUILD)/target-$(1)
+TGT_$(2)_LIB   := $$(patsubst src/%.c,$$(TGT_$(2))/lib/%.o,$$(LIB_SRCS))
+TGT_$(2)_TESTS := $$(patsubst tests/%.c,$$(TGT_$(2))/tests/%.o,$$(TGT_UNIT_SRCS) $$(TGT_SUPPORT))
+$$(TGT_$(2))/lib/%.o: src/%.c $$(wildcard include/versor/*.h) mk/target.mk | arm-deps
+	@mkdir -p $$(@D)
+	$$(ARM_CC) $$($(2)_ARCH) $$(LIB_FLAGS) $$(OPT) $$(TGT_SECTIONS) $$(CPPFLAGS) -c $$< -o $$@
+$$(TGT_$(2))/tests/%.o: tests/%.c $$(BUILD)/tests/suites.def $$(wildcard tests/*.h tests/target/*.h include/versor/*.h) | arm-deps
+	@mkdir -p $$(@D)
+	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS) $$(OPT) $$(TGT_SECTIONS) -c $$< -o $$@
+$$(TGT_$(2))/unit.elf: $$(TGT_$(2)_TESTS) $$(TGT_$(2)_LIB) $$($(2)_LD)
+	$$(ARM_CC) $$($(2)_ARCH) -nostartfiles --specs=nano.specs -u _printf_float -T $$($(2)_LD) -Wl,--gc-sections \
+	  -o $$@ $$(TGT_$(2)_TESTS) $$(TGT_$(2)_LIB) -lm
+$$(TGT_$(2))/canary/fail.elf $$(TGT_$(2))/canary/fault.elf: $$(CANARY_SRCS) $$(TGT)/canary/suites.def tests/vt.h \
+    $$(wildcard tests/target/*.h) $$($(2)_LD) | arm-deps
+	@mkdir -p $$(@D)
+	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS:-I$$(BUILD)/tests=-I$$(TGT)/canary) $$(OPT) \
+	  $$(if $$(findstring fault,$$(@F)),-DCANARY_FAULT) -nostartfiles --specs=nano.specs -u _printf_float \
+	  -T $$($(2)_LD) -o $$@ $$(CANARY_SRCS) -lm
+.PHONY: test-target-$(1)
+test-target-$(1): $$(TGT_$(2))/unit.elf $$(TGT_$(2))/canary/fail.elf $$(TGT_$(2))/canary/fault.elf | qemu-deps
+	@$$(call canary_run,$$(TGT_$(2))/canary,$$(subst mps2-an386,$$($(2)_MACHINE),$$(QEMU_M4F)))
+	@echo "target: $$< on qemu-system-arm -M $$($(2)_MACHINE)"
+	@start=$$$$(date +%s.%N); \
+	timeout $$(QEMU_TIMEOUT) $$(subst mps2-an386,$$($(2)_MACHINE),$$(QEMU_M4F)) -kernel $$< > $$(TGT_$(2))/unit.log 2>&1; \
+	status=$$$$?; \
+	awk -v s=$$$$status -v a=$$$$start -v b=$$$$(date +%s.%N) \
+	  'BEGIN { printf "target-$(1): QEMU ran %.1f s, exit status %d%s\n", b - a, s, s == 124 ? " (timeout)" : "" }'; \
+	grep '^FAIL' $$(TGT_$(2))/unit.log || true; \
+	tail -n 1 $$(TGT_$(2))/unit.log; \
+	exit $$$$status
+endef
+$(eval $(call TARGET_CPU_RULES,m7,M7))
+$(eval $(call TARGET_CPU_RULES,m33,M33))
 
-TEST_TARGETS += test-target test-target-m7
+TEST_TARGETS += test-target test-target-m7 test-target-m33
