@@ -87,9 +87,16 @@ test-target-canary: $(TGT)/canary/fail.elf $(TGT)/canary/fault.elf | qemu-deps
 # map, so the same linker script) and Cortex-M33 (mps2-an505, running secure:
 # the same script moved to the secure aliases of its SSRAM, code at
 # 0x10000000 and data at 0x38000000), built as make cross builds them, with
-# the library's and the tests' own flags and the same start-up code.
+# the library's and the tests' own flags and the same start-up code. QEMU
+# has no Cortex-M0+ board: the M0+ build (ARMv6-M, soft float) runs on the
+# AN385's Cortex-M3, which executes ARMv6-M code, with unaligned accesses
+# trapped as an M0+ traps them (VSR_TRAP_UNALIGNED in startup.c).
+M0PLUS_ARCH := -mcpu=cortex-m0plus -mthumb
 M7_ARCH    := -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
 M33_ARCH   := -mcpu=cortex-m33 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
+M0PLUS_MACHINE := mps2-an385
+M0PLUS_LD  := tests/target/mps2-an386.ld
+M0PLUS_DEFS := -DVSR_TRAP_UNALIGNED
 M7_MACHINE := mps2-an500
 M33_MACHINE := mps2-an505
 M7_LD      := tests/target/mps2-an386.ld
@@ -112,14 +119,14 @@ $$(TGT_$(2))/lib/%.o: src/%.c $$(wildcard include/versor/*.h) mk/target.mk | arm
 	$$(ARM_CC) $$($(2)_ARCH) $$(LIB_FLAGS) $$(OPT) $$(TGT_SECTIONS) $$(CPPFLAGS) -c $$< -o $$@
 $$(TGT_$(2))/tests/%.o: tests/%.c $$(BUILD)/tests/suites.def $$(wildcard tests/*.h tests/target/*.h include/versor/*.h) | arm-deps
 	@mkdir -p $$(@D)
-	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS) $$(OPT) $$(TGT_SECTIONS) -c $$< -o $$@
+	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS) $$($(2)_DEFS) $$(OPT) $$(TGT_SECTIONS) -c $$< -o $$@
 $$(TGT_$(2))/unit.elf: $$(TGT_$(2)_TESTS) $$(TGT_$(2)_LIB) $$($(2)_LD)
 	$$(ARM_CC) $$($(2)_ARCH) -nostartfiles --specs=nano.specs -u _printf_float -T $$($(2)_LD) -Wl,--gc-sections \
 	  -o $$@ $$(TGT_$(2)_TESTS) $$(TGT_$(2)_LIB) -lm
 $$(TGT_$(2))/canary/fail.elf $$(TGT_$(2))/canary/fault.elf: $$(CANARY_SRCS) $$(TGT)/canary/suites.def tests/vt.h \
     $$(wildcard tests/target/*.h) $$($(2)_LD) | arm-deps
 	@mkdir -p $$(@D)
-	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS:-I$$(BUILD)/tests=-I$$(TGT)/canary) $$(OPT) \
+	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS:-I$$(BUILD)/tests=-I$$(TGT)/canary) $$($(2)_DEFS) $$(OPT) \
 	  $$(if $$(findstring fault,$$(@F)),-DCANARY_FAULT) -nostartfiles --specs=nano.specs -u _printf_float \
 	  -T $$($(2)_LD) -o $$@ $$(CANARY_SRCS) -lm
 .PHONY: test-target-$(1)
@@ -135,7 +142,8 @@ test-target-$(1): $$(TGT_$(2))/unit.elf $$(TGT_$(2))/canary/fail.elf $$(TGT_$(2)
 	tail -n 1 $$(TGT_$(2))/unit.log; \
 	exit $$$$status
 endef
+$(eval $(call TARGET_CPU_RULES,m0plus,M0PLUS))
 $(eval $(call TARGET_CPU_RULES,m7,M7))
 $(eval $(call TARGET_CPU_RULES,m33,M33))
 
-TEST_TARGETS += test-target test-target-m7 test-target-m33
+TEST_TARGETS += test-target test-target-m0plus test-target-m7 test-target-m33

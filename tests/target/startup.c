@@ -16,6 +16,7 @@ void Fault_Handler(void) __attribute__((noreturn));
 
 #define SCB_CPACR (*(volatile uint32_t *)0xE000ED88u)   /* Coprocessor Access Control */
 #define SCB_CFSR  (*(volatile uint32_t *)0xE000ED28u)   /* Configurable Fault Status */
+#define SCB_CCR   (*(volatile uint32_t *)0xE000ED14u)   /* Configuration and Control */
 
 void Reset_Handler(void)
 {
@@ -23,6 +24,12 @@ void Reset_Handler(void)
      * instruction runs; the barriers make it take effect now (ARMv7-M ARM B3.2.20). */
     SCB_CPACR |= 0xFu << 20;
     __asm__ volatile("dsb\n\tisb" ::: "memory");
+#ifdef VSR_TRAP_UNALIGNED
+    /* ARMv6-M code (a Cortex-M0+ build) on an ARMv7-M core: fault on an
+     * unaligned access as the M0+ would (CCR.UNALIGN_TRP). On a core
+     * without an FPU the CPACR write above is ignored. */
+    SCB_CCR |= 1u << 3;
+#endif
 
     for (uint32_t *src = __data_load, *dst = __data_start; dst < __data_end;)
         *dst++ = *src++;
