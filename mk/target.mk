@@ -71,8 +71,10 @@ $(TGT)/canary/fail.elf $(TGT)/canary/fault.elf: $(CANARY_SRCS) $(TGT)/canary/sui
 	$(ARM_CC) $(M4F_ARCH) $(TEST_CFLAGS:-I$(BUILD)/tests=-I$(TGT)/canary) $(OPT) \
 	  $(if $(findstring fault,$(@F)),-DCANARY_FAULT) $(TGT_LDFLAGS) -o $@ $(CANARY_SRCS) -lm
 
-# $(call canary_run,DIR,QEMU command): runs DIR/fail.elf and DIR/fault.elf.
-canary_run = for c in fail:1:'1 passed, 1 failed' fault:3:'FAULT: exception taken'; do \
+# $(call canary_run,DIR,QEMU command[,more]): runs DIR/fail.elf and
+# DIR/fault.elf (and DIR/unaligned.elf, a fault, when more is given).
+canary_run = for c in fail:1:'1 passed, 1 failed' fault:3:'FAULT: exception taken' \
+	  $(if $(3),unaligned:3:'CFSR=0x01000000'); do \
 	  name=$${c%%:*}; rest=$${c\#*:}; want=$${rest%%:*}; text=$${rest\#*:}; \
 	  timeout 60 $(2) -kernel $(1)/$$name.elf > $(1)/$$name.log 2>&1; s=$$?; \
 	  if [ $$s -ne $$want ] || ! grep -q "$$text" $(1)/$$name.log; then \
@@ -123,15 +125,17 @@ $$(TGT_$(2))/tests/%.o: tests/%.c $$(BUILD)/tests/suites.def $$(wildcard tests/*
 $$(TGT_$(2))/unit.elf: $$(TGT_$(2)_TESTS) $$(TGT_$(2)_LIB) $$($(2)_LD)
 	$$(ARM_CC) $$($(2)_ARCH) -nostartfiles --specs=nano.specs -u _printf_float -T $$($(2)_LD) -Wl,--gc-sections \
 	  -o $$@ $$(TGT_$(2)_TESTS) $$(TGT_$(2)_LIB) -lm
-$$(TGT_$(2))/canary/fail.elf $$(TGT_$(2))/canary/fault.elf: $$(CANARY_SRCS) $$(TGT)/canary/suites.def tests/vt.h \
+$$(TGT_$(2))/canary/fail.elf $$(TGT_$(2))/canary/fault.elf $$(TGT_$(2))/canary/unaligned.elf: $$(CANARY_SRCS) $$(TGT)/canary/suites.def tests/vt.h \
     $$(wildcard tests/target/*.h) $$($(2)_LD) | arm-deps
 	@mkdir -p $$(@D)
 	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS:-I$$(BUILD)/tests=-I$$(TGT)/canary) $$($(2)_DEFS) $$(OPT) \
-	  $$(if $$(findstring fault,$$(@F)),-DCANARY_FAULT) -nostartfiles --specs=nano.specs -u _printf_float \
+	  $$(if $$(findstring fault,$$(@F)),-DCANARY_FAULT) $$(if $$(findstring unaligned,$$(@F)),-DCANARY_UNALIGNED) \
+	  -nostartfiles --specs=nano.specs -u _printf_float \
 	  -T $$($(2)_LD) -o $$@ $$(CANARY_SRCS) -lm
 .PHONY: test-target-$(1)
-test-target-$(1): $$(TGT_$(2))/unit.elf $$(TGT_$(2))/canary/fail.elf $$(TGT_$(2))/canary/fault.elf | qemu-deps
-	@$$(call canary_run,$$(TGT_$(2))/canary,$$(subst mps2-an386,$$($(2)_MACHINE),$$(QEMU_M4F)))
+test-target-$(1): $$(TGT_$(2))/unit.elf $$(TGT_$(2))/canary/fail.elf $$(TGT_$(2))/canary/fault.elf \
+    $$(if $$($(2)_DEFS),$$(TGT_$(2))/canary/unaligned.elf) | qemu-deps
+	@$$(call canary_run,$$(TGT_$(2))/canary,$$(subst mps2-an386,$$($(2)_MACHINE),$$(QEMU_M4F)),$$($(2)_DEFS))
 	@echo "target: $$< on qemu-system-arm -M $$($(2)_MACHINE)"
 	@start=$$$$(date +%s.%N); \
 	timeout $$(QEMU_TIMEOUT) $$(subst mps2-an386,$$($(2)_MACHINE),$$(QEMU_M4F)) -kernel $$< > $$(TGT_$(2))/unit.log 2>&1; \
