@@ -150,4 +150,53 @@ $(eval $(call TARGET_CPU_RULES,m0plus,M0PLUS))
 $(eval $(call TARGET_CPU_RULES,m7,M7))
 $(eval $(call TARGET_CPU_RULES,m33,M33))
 
-TEST_TARGETS += test-target test-target-m0plus test-target-m7 test-target-m33
+# The same runner on an emulated RV32IMF (QEMU virt, qemu-system-riscv32): no
+# start-up code of ours, picolibc's hosted crt0 (it enables the FPU and calls
+# exit(main())) with its semihosting library; code and data in the virt
+# board's RAM at 0x80000000. Compiled as make cross compiles it; linked with
+# plain -march=rv32imf, the name gcc's multilib list knows.
+RV_CC      := riscv64-unknown-elf-gcc --specs=picolibc.specs -mabi=ilp32f
+RV_PKGS    := gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf qemu-system-misc
+QEMU_RV    := qemu-system-riscv32 -M virt -bios none -nographic -monitor none -serial none \
+              -semihosting-config enable=on,target=native
+RV_LDFLAGS := -march=rv32imf --oslib=semihost --crt0=hosted -Wl,--gc-sections \
+              -Wl,--defsym=__flash=0x80000000 -Wl,--defsym=__flash_size=0x400000 \
+              -Wl,--defsym=__ram=0x80400000 -Wl,--defsym=__ram_size=0x400000 -Wl,--defsym=__stack_size=0x10000
+TGT_RV       := $(BUILD)/target-rv32imf
+TGT_RV_LIB   := $(patsubst src/%.c,$(TGT_RV)/lib/%.o,$(LIB_SRCS))
+TGT_RV_TESTS := $(patsubst tests/%.c,$(TGT_RV)/tests/%.o,$(TGT_UNIT_SRCS))
+
+.PHONY: rv-deps test-target-rv32imf
+rv-deps:
+	@$(APT) $(RV_PKGS)
+$(TGT_RV)/lib/%.o: src/%.c $(wildcard include/versor/*.h) mk/target.mk | rv-deps
+	@mkdir -p $(@D)
+	$(RV_CC) -march=rv32imf_zicsr $(LIB_FLAGS) $(OPT) $(TGT_SECTIONS) $(CPPFLAGS) -c $< -o $@
+$(TGT_RV)/tests/%.o: tests/%.c $(BUILD)/tests/suites.def $(wildcard tests/*.h include/versor/*.h) | rv-deps
+	@mkdir -p $(@D)
+	$(RV_CC) -march=rv32imf_zicsr $(TEST_CFLAGS) $(OPT) $(TGT_SECTIONS) -c $< -o $@
+$(TGT_RV)/unit.elf: $(TGT_RV_TESTS) $(TGT_RV_LIB)
+	$(RV_CC) $(RV_LDFLAGS) -o $@ $^ -lm
+# The canary: a failing check must exit 1 (a trap has no handler here to report it).
+$(TGT_RV)/canary/fail.elf: $(filter-out $(TGT_SUPPORT),$(CANARY_SRCS)) $(TGT)/canary/suites.def tests/vt.h | rv-deps
+	@mkdir -p $(@D)
+	$(RV_CC) -march=rv32imf_zicsr $(TEST_CFLAGS:-I$(BUILD)/tests=-I$(TGT)/canary) $(OPT) -c tests/target/canary.c -o $(@D)/canary.o
+	$(RV_CC) -march=rv32imf_zicsr $(TEST_CFLAGS:-I$(BUILD)/tests=-I$(TGT)/canary) $(OPT) -c tests/main.c -o $(@D)/main.o
+	$(RV_CC) -march=rv32imf_zicsr $(TEST_CFLAGS) $(OPT) -c tests/vt.c -o $(@D)/vt.o
+	$(RV_CC) $(RV_LDFLAGS) -o $@ $(@D)/canary.o $(@D)/main.o $(@D)/vt.o -lm
+test-target-rv32imf: $(TGT_RV)/unit.elf $(TGT_RV)/canary/fail.elf | rv-deps
+	@timeout 60 $(QEMU_RV) -kernel $(TGT_RV)/canary/fail.elf > $(TGT_RV)/canary/fail.log 2>&1; s=$$?; \
+	if [ $$s -ne 1 ] || ! grep -q '1 passed, 1 failed' $(TGT_RV)/canary/fail.log; then \
+	  echo "target canary: fail run exited $$s (want 1):"; cat $(TGT_RV)/canary/fail.log; exit 1; fi; \
+	echo "target canary: a deliberate fail exits $$s with '1 passed, 1 failed'"
+	@echo "target: $(TGT_RV)/unit.elf on qemu-system-riscv32 -M virt (RV32IMF)"
+	@start=$$(date +%s.%N); \
+	timeout $(QEMU_TIMEOUT) $(QEMU_RV) -kernel $(TGT_RV)/unit.elf > $(TGT_RV)/unit.log 2>&1; \
+	status=$$?; \
+	awk -v s=$$status -v a=$$start -v b=$$(date +%s.%N) \
+	  'BEGIN { printf "target-rv32imf: QEMU ran %.1f s, exit status %d%s\n", b - a, s, s == 124 ? " (timeout)" : "" }'; \
+	grep '^FAIL' $(TGT_RV)/unit.log || true; \
+	tail -n 1 $(TGT_RV)/unit.log; \
+	exit $$status
+
+TEST_TARGETS += test-target test-target-m0plus test-target-m7 test-target-m33 test-target-rv32imf
