@@ -14,6 +14,7 @@
 import math
 import os
 import shutil
+import struct
 import subprocess
 import sys
 
@@ -98,12 +99,36 @@ def decode(channel, data):
         return None
     try:
         return typ.decode(data)
-    except ValueError:
+    except (ValueError, struct.error):   # wrong fingerprint, or a payload cut short
         return None
+
+
+class LogError(Exception):
+    """An input the tools cannot read: missing, not a file, not an LCM log."""
+
+
+def check_log(path):
+    """Raises LogError unless path is a readable LCM event log."""
+    if not os.path.exists(path):
+        raise LogError("%s: no such file" % path)
+    if not os.path.isfile(path):
+        raise LogError("%s: not a file" % path)
+    if not is_lcm_log(path):
+        raise LogError("%s: not an LCM event log (it does not start with LCM's sync word)" % path)
+
+
+def run_main(main, tool):
+    """Runs a tool's main(): an unreadable input ends it with one line and exit status 2."""
+    try:
+        return main()
+    except (LogError, OSError) as e:
+        sys.stderr.write("%s: %s\n" % (tool, e))
+        return 2
 
 
 def read_log(path):
     """Yields (log_timestamp_us, channel, message or None) for every event of an LCM log."""
+    check_log(path)
     log = lcm.EventLog(path, "r")
     try:
         for ev in log:
@@ -152,9 +177,44 @@ def euler_zyx(q):
 
 
 def error_angle(q_est, q_true):
-    """Rotation angle (rad) of e = conj(q_true) (x) q_est: 2 atan2(|e_v|, |e_w|); q ~ -q."""
+    """Rotation angle (rad) of e = conj(q_true) (x) q_est: 2 atan2(|e_v|, |e_w|); q ~ -q.
+    NaN when either quaternion is zero or not finite: no rotation to compare."""
+    for q in (q_est, q_true):
+        n = qnorm(q)
+        if not (n > 0.0 and math.isfinite(n)):
+            return math.nan
     e = qmul(qconj(q_true), q_est)
     return 2.0 * math.atan2(math.sqrt(e[1] ** 2 + e[2] ** 2 + e[3] ** 2), abs(e[0]))
+
+
+class TruthIndex:
+    """Truth records by seq for joining attitude to truth. A seq can repeat
+    (a restarted node or simulator): the record with the attitude's
+    sample_time_us is taken then, else the latest with that seq, and such
+    a join is counted as ambiguous."""
+
+    def __init__(self):
+        self.by_seq = {}
+        self.ambiguous = 0
+
+    def add(self, msg):
+        self.by_seq.setdefault(msg.seq, []).append(msg)
+
+    def get(self, att):
+        c = self.by_seq.get(att.seq)
+        if not c:
+            return None
+        if len(c) == 1:
+            return c[0]
+        for t in c:
+            if t.sample_time_us == att.sample_time_us:
+                return t
+        self.ambiguous += 1
+        return c[-1]
+
+    def repeated(self):
+        """Number of seqs that occur more than once."""
+        return sum(1 for c in self.by_seq.values() if len(c) > 1)
 
 
 # ---- monitor state ----------------------------------------------------------
@@ -176,6 +236,7 @@ class RunState:
         self._att_by_seq = {}
         self._truth_by_seq = {}
         self.joined = 0
+        self.err_invalid = 0   # joined pairs with a zero or non-finite quaternion: no error angle
         self.err_last_deg = None
         self.err_last_seq = None
         self.err_max_deg = 0.0
@@ -216,12 +277,14 @@ class RunState:
                 return
         err = math.degrees(error_angle(att.q, truth.q))
         self.joined += 1
+        self.err_last_seq = seq   # the newest pair, whatever its seq (a restart starts again at 0)
+        self.err_last_deg = err
+        if not math.isfinite(err):
+            self.err_invalid += 1
+            return
         self._err_sum += err
         self._err_sq_sum += err * err
         self.err_max_deg = max(self.err_max_deg, err)
-        if self.err_last_seq is None or seq >= self.err_last_seq:
-            self.err_last_seq = seq
-            self.err_last_deg = err
 
     def _keep(self, table, seq, msg):
         table[seq] = msg
@@ -249,11 +312,13 @@ class RunState:
 
     @property
     def err_mean_deg(self):
-        return self._err_sum / self.joined if self.joined else None
+        n = self.joined - self.err_invalid
+        return self._err_sum / n if n else math.nan
 
     @property
     def err_rms_deg(self):
-        return math.sqrt(self._err_sq_sum / self.joined) if self.joined else None
+        n = self.joined - self.err_invalid
+        return math.sqrt(self._err_sq_sum / n) if n else math.nan
 
     def snapshot(self, now=None, whole_run=False):
         """Plain-text snapshot (list of lines). whole_run: rates as means over the run."""
@@ -279,9 +344,11 @@ class RunState:
             L.append("truth         : seq %d  euler (deg) roll %+9.3f pitch %+9.3f yaw %+9.3f"
                      % (tru.seq, r, p, y))
         if self.joined:
-            L.append("error (deg)   : last %.6f (seq %d)  mean %.6f  rms %.6f  max %.6f  joined %d"
+            L.append("error (deg)   : last %.6f (seq %d)  mean %.6f  rms %.6f  max %.6f  joined %d%s"
                      % (self.err_last_deg, self.err_last_seq, self.err_mean_deg,
-                        self.err_rms_deg, self.err_max_deg, self.joined))
+                        self.err_rms_deg, self.err_max_deg if self.joined > self.err_invalid else math.nan,
+                        self.joined, ("  (%d with a zero or non-finite q: not in mean/rms/max)" % self.err_invalid)
+                        if self.err_invalid else ""))
         else:
             L.append("error (deg)   : no attitude/truth pair with the same seq")
         if imu is not None:

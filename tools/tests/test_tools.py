@@ -14,6 +14,8 @@ LCM traffic stays there, then checks:
     checked for content: row counts, joined fraction, finite unit
     quaternions, the known perturbation of the synthetic run, PNG header/size;
   - tools that must fail do: a log without attitude, undecodable messages;
+  - hostile logs: a payload cut short, seqs repeated by a restart, a zero
+    quaternion, and missing / directory / text inputs (exit 2, one line);
   - lcm-spy: the types jar holds versor/*.class, lcm-spy loads the 5 types,
     and (when Xvfb is there) opens its window and survives live traffic.
 Last line: "N passed, N failed".
@@ -374,6 +376,73 @@ def test_failures(workdir):
         check("%s --help" % t, r.returncode == 0 and len(r.stdout) > 200)
 
 
+def _att(seq, t_us, q):
+    a = V.versor.attitude_t()
+    a.seq, a.sample_time_us, a.q, a.status = seq, t_us, list(q), 0
+    return a
+
+
+def _truth(seq, t_us, q):
+    t = V.versor.truth_t()
+    t.seq, t.sample_time_us, t.q = seq, t_us, list(q)
+    return t
+
+
+def test_hostile(workdir):
+    print("hostile logs: a documented result, never a traceback or a wrong number")
+    one_deg = (math.cos(math.radians(0.5)), math.sin(math.radians(0.5)), 0.0, 0.0)
+    ninety = (math.cos(math.radians(45)), 0.0, 0.0, math.sin(math.radians(45)))
+    # A node restarted mid-run: seqs 0-9 twice, at new times, the second run 90 deg off.
+    path = os.path.join(workdir, "restart.lcmlog")
+    log = V.lcm.EventLog(path, "w", overwrite=True)
+    ts = 0
+    for run, qt in ((0, (1.0, 0.0, 0.0, 0.0)), (1, ninety)):
+        for s in range(10):
+            t_us = (run * 100 + s) * 10000
+            est = V.qmul(qt, one_deg)
+            for ch, m in ((V.CH_TRUTH, _truth(s, t_us, qt)), (V.CH_ATTITUDE, _att(s, t_us, est))):
+                ts += 1000
+                log.write_event(ts, ch, m.encode())
+    # a truncated attitude payload (right fingerprint, cut short) and a zero quaternion
+    ts += 1000
+    log.write_event(ts, V.CH_ATTITUDE, _att(50, 5000000, one_deg).encode()[:20])
+    for ch, m in ((V.CH_TRUTH, _truth(60, 6000000, (1, 0, 0, 0))), (V.CH_ATTITUDE, _att(60, 6000000, (0, 0, 0, 0)))):
+        ts += 1000
+        log.write_event(ts, ch, m.encode())
+    log.close()
+    out = os.path.join(workdir, "restart.csv")
+    r = tool("lcmlog2csv", path, "-o", out)
+    rows = list(csv.DictReader(open(out))) if os.path.exists(out) else []
+    errs = [float(x["error_deg"]) for x in rows if x["error_deg"] not in ("", "nan")]
+    check("lcmlog2csv: a short payload is skipped, not a traceback", r.returncode == 0 and "Traceback" not in r.stderr,
+          r.stderr[-300:])
+    check("lcmlog2csv: repeated seqs join by sample_time_us (every error 1 deg, not 90)",
+          len(errs) == 20 and all(abs(e - 1.0) < 1e-6 for e in errs), str(errs[:3]))
+    check("lcmlog2csv: says the seqs repeat", "10 truth seqs occur more than once" in r.stderr, r.stderr)
+    check("lcmlog2csv: a zero quaternion has no error angle (nan, not 0)",
+          [x["error_deg"] for x in rows if x["seq"] == "60"] == ["nan"])
+    r = tool("versor-monitor", "--log", path)
+    check("monitor: counts the short payload as undecodable", r.returncode == 0 and "undecodable 1" in r.stdout,
+          r.stdout[-300:] + r.stderr[-300:])
+    check("monitor: the zero quaternion is left out of mean/rms/max and said so",
+          "(1 with a zero or non-finite q: not in mean/rms/max)" in r.stdout and "max 1.000000" in r.stdout,
+          r.stdout[-400:])
+    r = tool("plot-run", path, "-o", os.path.join(workdir, "restart.png"))
+    check("plot-run: draws the log", r.returncode == 0 and "Traceback" not in r.stderr, r.stderr[-300:])
+    # unreadable inputs: one line and exit status 2, from every tool
+    text = os.path.join(workdir, "not-a-log.txt")
+    with open(text, "w") as f:
+        f.write("seq,time\n1,2\n")
+    for t in ("versor-monitor", "lcmlog2csv", "plot-run"):
+        for what, arg in (("a missing file", os.path.join(workdir, "missing.lcmlog")), ("a directory", workdir),
+                          ("a text file", text)):
+            a = ("--log", arg) if t == "versor-monitor" else (arg, "-o", os.path.join(workdir, "x.out"))
+            r = tool(t, *a)
+            check("%s: %s exits 2 with one line" % (t, what),
+                  r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+                  "rc %d: %s" % (r.returncode, r.stderr[-200:]))
+
+
 def start_xvfb(xvfb, errlog):
     """Starts Xvfb on a free display (not 0: other sessions may use the low ones);
     returns (process, ":N") once a client can connect, or (None, None)."""
@@ -469,6 +538,7 @@ def main():
     test_log(os.path.abspath(args.log), args.workdir, "committed")
     test_replay(os.path.abspath(args.log), args.lcm_logplayer)
     test_failures(args.workdir)
+    test_hostile(args.workdir)
     test_lcm_spy(tel, args.workdir)
     print("%d passed, %d failed" % (passed, failed))
     return 0 if failed == 0 else 1
