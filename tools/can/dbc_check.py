@@ -146,6 +146,8 @@ def main():
     with open(sys.argv[2]) as f:
         frames = [fr for fr in Parser(f) if fr is not None]
     want_frames = sum(s["frames"] for s in samples)
+    if not samples or not frames:
+        errors.append(f"nothing to compare: {len(samples)} samples, {len(frames)} frames")
     if len(frames) != want_frames:
         errors.append(f"log has {len(frames)} frames, expected {want_frames}")
     compared = 0
@@ -155,7 +157,11 @@ def main():
             fr = next(it, None)
             if fr is None:
                 break
-            msg = db.get_message_by_frame_id(fr.frame_id)
+            try:
+                msg = db.get_message_by_frame_id(fr.frame_id)
+            except KeyError:
+                errors.append(f"sample {n}: frame id {fr.frame_id:#x} is not in the DBC")
+                continue
             data = bytes(fr.data)
             if msg.is_fd != (s["kind"] == "delta") or len(data) != msg.length:
                 errors.append(f"sample {n}: frame {fr.frame_id:#x} format/length")

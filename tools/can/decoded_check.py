@@ -15,10 +15,17 @@ def main():
     if len(sys.argv) != 3:
         print(__doc__)
         return 2
-    want = [NAMES.get(int(line.split()[1], 16), "?") for line in open(sys.argv[1]) if line.strip()]
+    want = []
+    for line in open(sys.argv[1]):
+        if line.strip():
+            f = line.split()
+            try:
+                want.append(NAMES.get(int(f[1], 16), "?"))
+            except (IndexError, ValueError):
+                want.append("?")   # not a candump line: fails below
     got = re.findall(r"^(IMU_\w+)\($", open(sys.argv[2]).read(), flags=re.M)
     nsig = len(re.findall(r"^    \w+: ", open(sys.argv[2]).read(), flags=re.M))
-    ok = got == want and "?" not in want
+    ok = got == want and "?" not in want and len(want) > 0   # nothing dumped is a failure too
     print(f"decoded-check: {len(want)} candump lines, {len(got)} messages decoded by cantools, "
           f"{nsig} signal lines: {'ok' if ok else 'FAIL'}")
     if not ok:
