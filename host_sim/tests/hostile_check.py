@@ -127,7 +127,12 @@ for bus in ("classic", "fd"):
     # exact when nothing was lost; a bridged lost sample costs at most its increment's curvature
     check(bus, "final attitude = the library node run offline on the stream alone",
           d <= (1e-6 if lost == 0 else 1e-4), f"({d:.3g} rad, {lost} samples lost)")
-    check(bus, "final status valid", n.get("node.status") == "valid", f"({n.get('node.status')})")
+    # valid at the end; degraded only when a stream sample was lost (the classic
+    # replay collision above): the node reports DEGRADED for healthy_n samples
+    # after a bridged loss, so a loss among the last 20 samples ends degraded
+    st = n.get("node.status")
+    check(bus, "final status valid (degraded only after a lost sample)",
+          st == "valid" or (st == "degraded" and lost > 0), f"({st}, {lost} samples lost)")
     rows.append(
         f"| {bus} | {h.get('hostile.frames_sent')} in {h.get('hostile.bursts')} bursts of {h.get('hostile.burst_size')}"
         f" | {h.get('hostile.unknown_id')} / {n.get('node.unknown_id')}"
