@@ -236,6 +236,7 @@ class RunState:
         self._att_by_seq = {}
         self._truth_by_seq = {}
         self.joined = 0
+        self.unjoined_dropped = 0   # records that waited for their partner beyond JOIN_KEEP
         self.err_invalid = 0   # joined pairs with a zero or non-finite quaternion: no error angle
         self.err_last_deg = None
         self.err_last_seq = None
@@ -290,6 +291,7 @@ class RunState:
         table[seq] = msg
         if len(table) > self.JOIN_KEEP:
             for k in sorted(table)[: len(table) - self.JOIN_KEEP]:
+                self.unjoined_dropped += 1
                 del table[k]
 
     def rate_hz(self, channel, now=None):
@@ -349,6 +351,9 @@ class RunState:
                         self.err_rms_deg, self.err_max_deg if self.joined > self.err_invalid else math.nan,
                         self.joined, ("  (%d with a zero or non-finite q: not in mean/rms/max)" % self.err_invalid)
                         if self.err_invalid else ""))
+        if self.unjoined_dropped:
+            L.append("join          : %d records waited for their partner beyond the %d kept per side and were "
+                     "dropped unjoined" % (self.unjoined_dropped, self.JOIN_KEEP))
         else:
             L.append("error (deg)   : no attitude/truth pair with the same seq")
         if imu is not None:
