@@ -67,12 +67,7 @@ static inline vsr_vec3 vsum(vsr_vec3 a, vsr_vec3 b, vsr_vec3 *err)
  * unit (|q|^2 - 1 = d beyond 1e-2: an RK4 step near VSR_ATT_MAX_STEP can
  * reach |q| = 40) the rounding of c, times |q|, is left over: a second pass
  * takes that from a few 1e-6 to rounding level. */
-#if defined(__GNUC__)
-#define ATT_OUT_OF_LINE __attribute__((noinline))   /* keeps the callers' hot paths free of its registers */
-#else
-#define ATT_OUT_OF_LINE
-#endif
-ATT_OUT_OF_LINE static void renormalize(vsr_att *s)
+VSR_NOINLINE static void renormalize(vsr_att *s)   /* out of line: see types.h */
 {
     for (int pass = 0; pass < 2; pass++) {
         vsr_quat h = s->q_hi, l = s->q_lo;

@@ -50,13 +50,11 @@ static inline vsr_quat bi_mul(const bar_itzhack *k, vsr_quat q)
                          k->c * q.w + k->e * q.x + k->f * q.y + k->kz * q.z);
 }
 
-/* Out of line (gcc, clang): the first step then keeps everything in the
- * FPU's scratch registers instead of saving s16-s31 on every call. */
-#if defined(__GNUC__)
-#define FROM_MAT3_SLOW __attribute__((noinline, cold))
-#else
-#define FROM_MAT3_SLOW
-#endif
+/* sum |s p_i - t q_i|: zero when p is parallel to q (p = (t / s) q). */
+static inline float off_axis(vsr_quat p, float s, vsr_quat q, float t)
+{
+    return fabsf(s * p.w - t * q.w) + fabsf(s * p.x - t * q.x) + fabsf(s * p.y - t * q.y) + fabsf(s * p.z - t * q.z);
+}
 
 /* Shepperd: a column of K + I with a large diagonal kk (4w^2, 4x^2, 4y^2 or
  * 4z^2) is q scaled by 4 q_k, never a cancelled small number (exact near pi
@@ -79,7 +77,7 @@ static inline vsr_quat shepperd_column(const bar_itzhack *k, bool largest, float
  * quaternion of the nearest rotation (Frobenius), the error shrinking by
  * about the defect each step; at most FROM_MAT3_MAX_STEPS. Only a
  * non-orthogonal M, or a zero, non-finite or extreme one, comes here. */
-FROM_MAT3_SLOW static vsr_quat power_steps(const vsr_mat3 *M)
+VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see types.h */
 {
     bar_itzhack k = bi_of(M);
     float kk;
@@ -87,8 +85,7 @@ FROM_MAT3_SLOW static vsr_quat power_steps(const vsr_mat3 *M)
     for (int it = 0; it < FROM_MAT3_MAX_STEPS; it++) {
         vsr_quat p = bi_mul(&k, q);
         float pq = vsr_quat_dot(p, q), qq = vsr_quat_dot(q, q);
-        float res = fabsf(p.w * qq - pq * q.w) + fabsf(p.x * qq - pq * q.x)
-                  + fabsf(p.y * qq - pq * q.y) + fabsf(p.z * qq - pq * q.z);
+        float res = off_axis(p, qq, q, pq);
         q = vsr_quat_normalize(p);           /* zero or non-finite M -> identity */
         if (!(res > FROM_MAT3_RESIDUAL * pq * qq)) break;   /* NaN stops too */
     }
@@ -111,8 +108,7 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
      * the dominant eigenvector, not another one. */
     vsr_quat p = bi_mul(&k, col);
     float pk = vsr_quat_dot(col, col);
-    float res = fabsf(kk * p.w - pk * col.w) + fabsf(kk * p.x - pk * col.x)
-              + fabsf(kk * p.y - pk * col.y) + fabsf(kk * p.z - pk * col.z);
+    float res = off_axis(p, kk, col, pk);
     float pp = vsr_quat_dot(p, p);
     float r;
     if (res <= FROM_MAT3_RESIDUAL * kk * pk && pk > 2.0f * kk &&

@@ -404,7 +404,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
         n->h.resyncs++;
         n->h.samples_ok++;
         if (ahead) books_take(n, q);
-        else { n->seq_top = q; n->have_top = true; }   /* old seqs: the books restart here */
+        else n->seq_top = q;   /* old seqs: the books restart here (have_top: a seq not ahead was counted) */
         advance(n, s, classic, rx);
         att_restart(n, n->q_good);
         mark_invalid(n);

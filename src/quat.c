@@ -118,10 +118,7 @@ float vsr_quat_angle(vsr_quat u)
 /* An input far from unit scale (beyond 2^+-50) is normalised first, so that
  * the product neither overflows to pi nor underflows to 0; normalize
  * rescales any finite scale exactly. Non-finite inputs stay as they are. */
-#if defined(__GNUC__)
-__attribute__((noinline))   /* one copy for both inputs: the check is rare to pass */
-#endif
-static vsr_quat unit_scale(vsr_quat q)
+VSR_NOINLINE static vsr_quat unit_scale(vsr_quat q)   /* one copy for both inputs */
 {
     float m = max_abs4(q);
     if (!(m >= 0x1p-50f && m <= 0x1p50f) && m > 0.0f && vsr_quat_is_finite(q))

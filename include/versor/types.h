@@ -29,4 +29,15 @@ typedef struct { float roll, pitch, yaw; } vsr_euler; /* rad, ZYX: Rz(yaw) Ry(pi
  * (not gnu89 inline semantics). */
 #define VSR_INLINE inline
 
+/* For src/: keep a rarely taken path out of line, so that its register use
+ * does not make every call of the common path save s16-s31 (gcc, clang;
+ * elsewhere no effect). VSR_COLD also lays it out as unlikely. */
+#if defined(__GNUC__)
+#define VSR_NOINLINE __attribute__((noinline))
+#define VSR_COLD __attribute__((noinline, cold))
+#else
+#define VSR_NOINLINE
+#define VSR_COLD
+#endif
+
 #endif
