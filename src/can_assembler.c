@@ -61,10 +61,15 @@ size_t vsr_can_asm_ready(const vsr_can_asm *a) { return a->q_count; }
 bool vsr_can_asm_pop(vsr_can_asm *a, vsr_imu_sample *out)
 {
     if (a->q_count == 0) return false;
-    *out = a->queue[a->q_head];
+    if (out != NULL) *out = a->queue[a->q_head];
     a->q_head = (uint8_t)((a->q_head + 1u) % VSR_CAN_ASM_QUEUE);
     a->q_count--;
     return true;
+}
+
+const vsr_imu_sample *vsr_can_asm_peek(const vsr_can_asm *a)
+{
+    return a->q_count != 0 ? &a->queue[a->q_head] : NULL;
 }
 
 bool vsr_can_asm_pop_mag(vsr_can_asm *a, vsr_can_mag *out)
@@ -162,13 +167,19 @@ static void release(vsr_can_asm *a, uint64_t now)
     }
 }
 
-/* Partial slots older than the timeout are given up. */
-static void expire(vsr_can_asm *a, uint64_t now)
+/* Partial slots older than the timeout are given up. Returns true when one
+ * was: only then can a completed slot it held back be released. */
+static bool expire(vsr_can_asm *a, uint64_t now)
 {
+    bool any = false;
     for (unsigned i = 0; i < VSR_CAN_ASM_SLOTS; i++) {
         vsr_can_slot *s = &a->slot[i];
-        if (s->used && !slot_complete(s) && age(now, s->first_rx_us) > a->cfg.timeout_us) give_up(a, s);
+        if (s->used && !slot_complete(s) && age(now, s->first_rx_us) > a->cfg.timeout_us) {
+            give_up(a, s);
+            any = true;
+        }
     }
+    return any;
 }
 
 static void update_pending(vsr_can_asm *a)
@@ -216,7 +227,7 @@ static vsr_can_slot *open_slot(vsr_can_asm *a, uint8_t counter, uint64_t now)
         if (slot_complete(victim)) emit_slot(a, victim, now);
         else give_up(a, victim);
     }
-    victim->s = vsr_imu_sample_default(VSR_IMU_RATE);
+    vsr_imu_sample_reset(&victim->s, VSR_IMU_RATE);   /* in place: no 88-byte temporary */
     victim->s.valid = 0;
     victim->s.counter = counter;
     victim->first_rx_us = now;
@@ -320,7 +331,9 @@ vsr_can_result vsr_can_asm_push(vsr_can_asm *a, const vsr_can_frame *f, uint64_t
 {
     a->st.frames_rx++;
     a->last_rx_us = rx_time_us;
-    if (a->cfg.kind == VSR_IMU_RATE) { expire(a, rx_time_us); release(a, rx_time_us); }
+    /* Every push and poll ends with a release, so only a slot given up now
+     * can have left a completed one releasable before this frame joins. */
+    if (a->cfg.kind == VSR_IMU_RATE && expire(a, rx_time_us)) release(a, rx_time_us);
 
     vsr_can_msg m;
     vsr_can_result r = vsr_can_decode(&a->cfg.ids, f, &m);

@@ -4,6 +4,7 @@
  * every input (no signed overflow, no out-of-range float -> int cast). */
 #include <math.h>
 #include "versor/can_imu.h"
+#include "versor/vec3.h"
 
 /* ---- little-endian byte access --------------------------------------- */
 
@@ -94,11 +95,30 @@ uint8_t vsr_can_counter_next(vsr_imu_kind kind, uint8_t c)
     return (uint8_t)((c % VSR_CAN_COUNTER_MOD + 1u) % VSR_CAN_COUNTER_MOD);
 }
 
+void vsr_imu_sample_reset(vsr_imu_sample *s, vsr_imu_kind kind)
+{
+    vsr_vec3 zero = vsr_vec3_make(0.0f, 0.0f, 0.0f);
+    s->time_us = 0;
+    s->seq = 0;
+    s->counter = 0;
+    s->flags = 0;
+    s->valid = VSR_IMU_VALID_ALL;
+    s->kind = (uint8_t)kind;
+    s->clip = 0;
+    s->has_mag = false;
+    s->has_temp = false;
+    s->gyro_b = zero;
+    s->accel_b = zero;
+    s->dtheta_b = zero;
+    s->dvel_b = zero;
+    s->mag_b = zero;
+    s->temp_c = 0.0f;
+}
+
 vsr_imu_sample vsr_imu_sample_default(vsr_imu_kind kind)
 {
-    vsr_imu_sample s = {0};
-    s.kind = (uint8_t)kind;
-    s.valid = VSR_IMU_VALID_ALL;
+    vsr_imu_sample s = {0};   /* padding zero too: the sample compares bytewise */
+    vsr_imu_sample_reset(&s, kind);
     return s;
 }
 

@@ -54,7 +54,7 @@ static void att_restart(vsr_node *n, vsr_quat q)
  * (soak finding F8). 1e-6 = 1e-6f + 2.5247573e-15. */
 static float interval_s(vsr_node *n, uint64_t d)
 {
-    float df = (float)d;
+    float df = d <= 0xFFFFFFFFu ? (float)(uint32_t)d : (float)d;   /* one vcvt, not a libgcc call */
     float t = df * 1e-6f;
     float err = fmaf(df, 1e-6f, -t) + df * 2.5247573e-15f + n->dt_carry;   /* exact d 1e-6 - t, + carry */
     float r = t + err;
@@ -228,8 +228,8 @@ static bool usable(const vsr_imu_sample *s)
 static void take_attitude(vsr_node *n)
 {
     vsr_quat q = vsr_att_get(&n->att);
-    float nn = vsr_quat_norm(q);
-    if (!vsr_quat_is_finite(q) || !(fabsf(nn - 1.0f) < 1e-3f)) {
+    float n2 = vsr_quat_dot(q, q);   /* |q| within 1e-3 of 1 (false for NaN and Inf) */
+    if (!(n2 > 0.998001f && n2 < 1.002001f)) {
         n->h.numeric_faults++;
         att_restart(n, n->q_good);
         mark_invalid(n);
@@ -420,7 +420,8 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     uint32_t per = n->h.period_us;
     uint64_t miss_t = 0;
     if (per > 0) {
-        uint64_t k = (d + per / 2u) / per;
+        /* 32-bit when it fits (always for classic): one udiv, not __aeabi_uldivmod */
+        uint64_t k = d < 0x80000000u ? (uint32_t)(d + per / 2u) / per : (d + per / 2u) / per;
         miss_t = k > 0 ? k - 1u : 0u;
     } else if (seq_ok) {
         miss_t = sd - 1u;
@@ -478,20 +479,21 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     emit_record(n, s, rx, n->t_prev, n->seq_prev, dt_s, nb, integrated);
 }
 
-/* Moves the assembler's output through the node. */
+/* Moves the assembler's output through the node, each sample read in place. */
 static size_t drain(vsr_node *n, uint64_t rx)
 {
     size_t made = 0;
-    vsr_imu_sample s;
     vsr_can_mag m;
-    while (vsr_can_asm_pop(&n->can, &s)) {
+    const vsr_imu_sample *s;
+    while ((s = vsr_can_asm_peek(&n->can)) != NULL) {
         uint8_t oc = n->out_count;
         uint32_t ov = n->h.output_overruns;
-        process_sample(n, &s, rx);
+        process_sample(n, s, rx);
+        (void)vsr_can_asm_pop(&n->can, NULL);
         made += (size_t)(n->out_count - oc) + (n->h.output_overruns - ov);
     }
     if (vsr_can_asm_pop_mag(&n->can, &m)) { n->has_mag = m.valid; n->mag_b = m.mag_b; n->mag_seq = m.seq; }
-    n->h.can = *vsr_can_asm_stats_get(&n->can);
+    n->h.can = *vsr_can_asm_stats_get(&n->can);   /* live: a kept health pointer stays current */
     return made;
 }
 

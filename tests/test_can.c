@@ -640,6 +640,52 @@ static void asm_loss_and_timeout(void)
     VT_CHECK(vsr_can_asm_pop(&A, &o) && o.seq == 6u - VSR_CAN_ASM_QUEUE);
 }
 
+/* vsr_can_asm_peek reads the oldest sample in place; pop(NULL) drops it. */
+static void asm_peek_drop(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    vt_rng r = vt_rng_make(16);
+    vsr_can_frame f[4];
+    vsr_imu_sample s[2], o;
+    VT_CHECK(vsr_can_asm_peek(&A) == NULL && !vsr_can_asm_pop(&A, NULL));
+    for (uint32_t k = 0; k < 2; k++) {
+        s[k] = rate_sample(k, &r);
+        vsr_can_encode_classic(&ids, &s[k], f);
+        for (int i = 0; i < 3; i++) (void)vsr_can_asm_push(&A, &f[i], 1000u * k + (uint64_t)i);
+    }
+    const vsr_imu_sample *p = vsr_can_asm_peek(&A);
+    VT_CHECK(p != NULL && same_rate_sample(p, &s[0]) && vsr_can_asm_peek(&A) == p && vsr_can_asm_ready(&A) == 2);
+    VT_CHECK(vsr_can_asm_pop(&A, NULL) && vsr_can_asm_ready(&A) == 1);
+    p = vsr_can_asm_peek(&A);
+    VT_CHECK(p != NULL && same_rate_sample(p, &s[1]));
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && same_rate_sample(&o, &s[1]));
+    VT_CHECK(vsr_can_asm_peek(&A) == NULL && !vsr_can_asm_pop(&A, NULL) && !vsr_can_asm_pop(&A, &o));
+}
+
+/* A complete sample held behind a partial one leaves when a later frame's
+ * push finds the partial one timed out (no poll needed). */
+static void asm_held_released_by_push(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(vsr_can_asm_init(&A, NULL));   /* max_hold 1, timeout 10 ms */
+    vt_rng r = vt_rng_make(17);
+    vsr_can_frame a[4], b[4], x;
+    vsr_imu_sample sa = rate_sample(0, &r), sb = rate_sample(1, &r), o;
+    vsr_can_encode_classic(&ids, &sa, a);
+    vsr_can_encode_classic(&ids, &sb, b);
+    (void)vsr_can_asm_push(&A, &a[0], 100);               /* sample 0: TIME only */
+    for (int i = 0; i < 3; i++) (void)vsr_can_asm_push(&A, &b[i], 200u + (uint64_t)i);
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(vsr_can_asm_ready(&A) == 0 && st->frames_pending == 4);   /* 1 held behind 0 */
+    x = a[1]; x.id = 0x123u;                               /* any frame, here foreign */
+    VT_CHECK(vsr_can_asm_push(&A, &x, 10100u) == VSR_CAN_E_UNKNOWN_ID);
+    VT_CHECK(vsr_can_asm_ready(&A) == 0);                  /* 0 is exactly 10 ms old: kept */
+    VT_CHECK(vsr_can_asm_push(&A, &x, 10101u) == VSR_CAN_E_UNKNOWN_ID);
+    VT_CHECK(vsr_can_asm_ready(&A) == 1 && st->incomplete_samples == 1 && st->frames_pending == 0);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && same_rate_sample(&o, &sb) && balanced(st));
+}
+
 static void asm_fd(void)
 {
     vsr_can_ids ids = vsr_can_ids_default();
@@ -727,6 +773,23 @@ static void asm_garbage(void)
     VT_CHECK(bad == 0);
 }
 
+/* vsr_imu_sample_reset writes every field of vsr_imu_sample_default. */
+static void sample_reset_fields(void)
+{
+    for (int k = 0; k < 2; k++) {
+        vsr_imu_kind kind = k ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        vsr_imu_sample d = vsr_imu_sample_default(kind), s;
+        for (size_t i = 0; i < sizeof s; i++) ((unsigned char *)&s)[i] = 0xA5;   /* NaN floats, odd ints */
+        vsr_imu_sample_reset(&s, kind);
+        bool ok = s.time_us == d.time_us && s.seq == d.seq && s.counter == d.counter && s.flags == d.flags &&
+                  s.valid == VSR_IMU_VALID_ALL && s.kind == (uint8_t)kind && s.clip == d.clip &&
+                  !s.has_mag && !s.has_temp && s.temp_c == d.temp_c;
+        const vsr_vec3 *vs[5] = { &s.gyro_b, &s.accel_b, &s.dtheta_b, &s.dvel_b, &s.mag_b };
+        for (int v = 0; v < 5; v++) ok = ok && vs[v]->x == 0.0f && vs[v]->y == 0.0f && vs[v]->z == 0.0f;
+        VT_CHECK(ok && d.kind == (uint8_t)kind);
+    }
+}
+
 void suite_can(void)
 {
     scaling_constants();
@@ -737,10 +800,13 @@ void suite_can(void)
     classic_corners();
     fd_corners();
     decoder_errors();
+    sample_reset_fields();
     asm_in_order();
     asm_reject_classes();
     asm_interleave_reorder();
     asm_loss_and_timeout();
+    asm_peek_drop();
+    asm_held_released_by_push();
     asm_fd();
     asm_garbage();
 }

@@ -150,6 +150,8 @@ typedef struct {
 
 /* A zero sample of the given kind, every validity bit set, no mag/temp. */
 vsr_imu_sample vsr_imu_sample_default(vsr_imu_kind kind);
+/* The same, written over *s field by field (padding bytes untouched). */
+void vsr_imu_sample_reset(vsr_imu_sample *s, vsr_imu_kind kind);
 
 /* ---- Encoders --------------------------------------------------------- */
 
@@ -326,8 +328,11 @@ vsr_can_result vsr_can_asm_push(vsr_can_asm *a, const vsr_can_frame *f, uint64_t
 size_t vsr_can_asm_poll(vsr_can_asm *a, uint64_t now_us);
 /* Number of completed samples waiting. */
 size_t vsr_can_asm_ready(const vsr_can_asm *a);
-/* Takes the oldest completed sample; false when none. */
+/* Takes the oldest completed sample (out NULL: drops it); false when none. */
 bool vsr_can_asm_pop(vsr_can_asm *a, vsr_imu_sample *out);
+/* The oldest completed sample in place, NULL when none: valid until the next
+ * call that changes a (the node reads it there instead of copying it out). */
+const vsr_imu_sample *vsr_can_asm_peek(const vsr_can_asm *a);
 /* Takes the latest late MAG reading (see vsr_can_mag); false when none is new. */
 bool vsr_can_asm_pop_mag(vsr_can_asm *a, vsr_can_mag *out);
 /* The counters. */
