@@ -412,7 +412,7 @@ static void check_euler(vsr_euler e, vsr_quat q)
                   "from_euler(%a, %a, %a) off by %g rad", (double)e.roll, (double)e.pitch, (double)e.yaw, ang);
         }
     } else {
-        /* Not documented in rotation.h; ARCHITECTURE.md: non-finite input
+        /* Not documented in rotation.h; README "Bad input": non-finite input
          * never produces NaN silently. */
         CHECK(q_finite(r), "from_euler(%a, %a, %a) = " QF ": NaN out of non-finite input (undocumented)",
               (double)e.roll, (double)e.pitch, (double)e.yaw, QA(r));

@@ -1,5 +1,5 @@
 /* versor host telemetry: publishes the node's and the simulator's records on
- * LCM (types in tools/lcmtypes/, channels in shared/design/LCM.md) from plain
+ * LCM (types in tools/lcmtypes/, channels in docs/lcm.md) from plain
  * C values, so callers never include an LCM header.
  *
  * Host-only (Linux). Every publish function stamps utime with the wall-clock
@@ -16,7 +16,7 @@
 extern "C" {
 #endif
 
-/* LCM channel names (LCM.md). */
+/* LCM channel names (docs/lcm.md). */
 #define VSR_TEL_CH_ATTITUDE "VERSOR_ATTITUDE"
 #define VSR_TEL_CH_TRUTH    "VERSOR_TRUTH"
 #define VSR_TEL_CH_IMU      "VERSOR_IMU"
@@ -33,7 +33,7 @@ typedef struct vsr_tel vsr_tel;
 
 /* The node's counters, totals since start, as published on VERSOR_HEALTH
  * (node_health_t without utime, which vsr_tel_health stamps). Reject classes
- * as in CAN_PROTOCOL.md. */
+ * as in docs/can.md; which node counters each field adds: docs/lcm.md. */
 typedef struct vsr_tel_health_rec {
     int64_t frames_received;   /* CAN frames read from the socket */
     int64_t rx_bad_crc;        /* frames rejected: CRC mismatch */

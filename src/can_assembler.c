@@ -1,4 +1,4 @@
-/* The sample assembler (CAN_PROTOCOL.md "What the receiving node must do"):
+/* The sample assembler (docs/can.md "The sample assembler"):
  * frames -> complete, checked samples, released in counter order, with every
  * reject counted in its own class.
  *

@@ -1,4 +1,4 @@
-/* The IMU frame codec (CAN_PROTOCOL.md): sample -> frames and frame -> fields
+/* The IMU frame codec (docs/can.md): sample -> frames and frame -> fields
  * for the classic (TIME/GYRO/ACCEL/MAG) and CAN FD (IMU_SAMPLE_FD) encodings.
  * Little-endian fields; every integer conversion is explicit and defined for
  * every input (no signed overflow, no out-of-range float -> int cast). */

@@ -1,4 +1,4 @@
-/* The two CRCs of the IMU frames (CAN_PROTOCOL.md): AUTOSAR CRC-8H2F for the
+/* The two CRCs of the IMU frames (docs/can.md): AUTOSAR CRC-8H2F for the
  * classic frames, CRC-16/CCITT-FALSE for the FD frame, MSB first. A byte at
  * a time: bitwise, the two were most of the node's cost per sample (make
  * bench, node_*_sample); the CRC-8 takes a byte per lookup in a 256-byte

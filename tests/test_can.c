@@ -1,4 +1,4 @@
-/* The CAN IMU codec and the sample assembler (CAN_PROTOCOL.md): byte layout,
+/* The CAN IMU codec and the sample assembler (docs/can.md): byte layout,
  * round trips within half an LSB, every saturation/NaN corner, every decoder
  * error, and the assembler's reject classes counted exactly, with
  * interleaving, reordering, loss, late MAG and random garbage. */
@@ -65,7 +65,7 @@ static void scaling_constants(void)
     VT_CHECK(vsr_can_counter_next(VSR_IMU_DELTA, 255) == 0 && vsr_can_counter_next(VSR_IMU_DELTA, 14) == 15);
 }
 
-/* The bytes on the wire for a known sample, against CAN_PROTOCOL.md's table. */
+/* The bytes on the wire for a known sample, against docs/can.md's tables. */
 static void classic_layout(void)
 {
     vsr_can_ids ids = vsr_can_ids_default();

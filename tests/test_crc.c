@@ -1,4 +1,4 @@
-/* CRC-8H2F and CRC-16/CCITT-FALSE (CAN_PROTOCOL.md): catalogue check values,
+/* CRC-8H2F and CRC-16/CCITT-FALSE (docs/can.md): catalogue check values,
  * incremental use, and agreement with an independent table-free reference
  * written here the other way round (reflected loop over a shifted register). */
 #include "vt.h"

@@ -2,7 +2,7 @@
 
 - makes the tools run inside the project venv (.venv) and find the Python
   types that lcm-gen generated from tools/lcmtypes/ (build/lcmgen/python);
-- maps the channels of shared/design/LCM.md to their types and decodes
+- maps the channels of docs/lcm.md to their types and decodes
   messages from the bus or from an LCM log (lcm.EventLog);
 - quaternion helpers for q_nb (w, x, y, z, Hamilton, body -> NED): Euler
   angles in the aerospace ZYX convention (q = Rz(yaw) Ry(pitch) Rx(roll)) and

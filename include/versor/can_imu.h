@@ -1,4 +1,4 @@
-/* The versor IMU frames on CAN (CAN_PROTOCOL.md, docs/can.md): a portable
+/* The versor IMU frames on CAN (docs/can.md, "Wire format"): a portable
  * frame type, the sample type, the encoders and decoders of the classic
  * (IMU_TIME/GYRO/ACCEL/MAG, 8 bytes) and CAN FD (IMU_SAMPLE_FD, 48 bytes)
  * encodings, their CRCs, and the sample assembler that turns a stream of

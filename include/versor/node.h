@@ -1,4 +1,4 @@
-/* The firmware IMU node's logic (CAN_PROTOCOL.md, LCM.md, docs/can.md):
+/* The firmware IMU node's logic (docs/can.md, docs/lcm.md):
  * CAN frames in, attitude records out. Portable: real firmware and the host
  * harness (host_sim/) link this same code and only wire it to a CAN driver
  * and a telemetry link.

@@ -1,7 +1,7 @@
 /* versor value types. All are small aggregates of float passed and returned
  * by value: the ARM hard-float ABI keeps them in s-registers.
  *
- * Conventions (ARCHITECTURE.md):
+ * Conventions (README.md "Conventions"):
  *  - q = w + x i + y j + z k, Hamilton product (i j = k), scalar first: the
  *    seed's [q1, q2, q3, q4].
  *  - An attitude q_nb maps body-frame vectors into the navigation frame:
