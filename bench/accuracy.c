@@ -1,5 +1,5 @@
 /* Accuracy benchmark of the strapdown attitude integrator (src/att.c) against
- * the analytic classical-coning truth of ../reference/CONING.md, host only.
+ * the analytic classical-coning truth of docs/coning.md, host only.
  *
  * For every method it measures: the algorithm's own drift, from an
  * independent double-precision re-implementation here (naive
@@ -26,7 +26,7 @@ static vsr_vec3 dv_to_f(dv v) { return vsr_vec3_make((float)v.x, (float)v.y, (fl
 static dv dv_of(vsr_vec3 v) { dv r = { v.x, v.y, v.z }; return r; }
 static double dq_norm(dq q) { return sqrt(vsr_dq_dot(q, q)); }
 
-/* ---- classical coning (CONING.md) --------------------------------------- */
+/* ---- classical coning (docs/coning.md) ---------------------------------- */
 typedef struct { double alpha, Omega, phi0, h; dq q0; } coning;
 
 static coning coning_make(double alpha_deg, double f_hz, double h)
@@ -67,7 +67,7 @@ static double eps_theory(const coning *c, int n)
     return c->alpha * c->alpha * c->Omega * pow(c->Omega * c->h, 2.0 * n) * fact / (pow(2.0, n + 1) * dfact);
 }
 
-/* ---- the methods in double, written from CONING.md --------------------- */
+/* ---- the methods in double, written from docs/coning.md ---------------- */
 typedef struct { dq q; dv d[2]; int n; vsr_att_method m; } dref;
 
 static void dref_step(dref *r, dv d)

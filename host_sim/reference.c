@@ -1,5 +1,5 @@
 /* Double-precision port of the documented vsr_att CONING2 / RECON_CUBIC
- * algorithm (see reference.h; the formulas of CONING.md and att.h). */
+ * algorithm (see reference.h; the formulas of docs/coning.md and att.h). */
 #include <math.h>
 #include <string.h>
 #include "reference.h"

@@ -61,7 +61,7 @@ const char *vsr_scn_kind_name(vsr_scn_kind k)
     return (unsigned)k < sizeof kind_names / sizeof kind_names[0] ? kind_names[k] : "?";
 }
 
-/* ---- the cone (CONING.md): q_C(t) = [c, 0, s cos(th), s sin(th)], th = Omega t + phi0 */
+/* ---- the cone (docs/coning.md): q_C(t) = [c, 0, s cos(th), s sin(th)], th = Omega t + phi0 */
 
 static vsr_dquat cone_q(const vsr_scn_config *c, double t)
 {

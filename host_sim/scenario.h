@@ -1,7 +1,7 @@
 /* Simulation scenarios with known truth, for the host harness.
  *
  * Every synthetic scenario is q_nb(t) = q0 (x) A(t) with A one of: identity
- * (static), exp(omega t) (constant rate), the classical cone of CONING.md
+ * (static), exp(omega t) (constant rate), the classical cone of docs/coning.md
  * (coning), a smooth random tumble (tumble), or tumble (x) cone (mixed). The
  * body rate omega_b(t) is analytic for all of them; q(t) is analytic except
  * for the tumble part, integrated with RK4 in double (steps <= 1 ms; the

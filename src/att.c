@@ -1,4 +1,4 @@
-/* The strapdown attitude integrator (seed 4.4, ../reference/CONING.md):
+/* The strapdown attitude integrator (seed 4.4, docs/coning.md):
  * q_nb(t+h) = q_nb(t) (x) Q(phi), applied additively on a double-float
  * quaternion. Delta-angle and rate inputs, five methods, rate-to-increment
  * reconstruction, jitter-aware coning coefficients. See att.h. */
@@ -144,7 +144,7 @@ static void expm1_split(vsr_vec3 phi, vsr_vec3 phi_lo, vsr_quat *e, vsr_vec3 *e_
 /* --- update algorithms ------------------------------------------------------ */
 
 /* Two-sample rotation vector a + b + k a x b, k = 2/3 for equal durations
- * (CONING.md), T^2 / (6 h1 h2) for durations h1, h2 (exact for a linear rate;
+ * (docs/coning.md), T^2 / (6 h1 h2) for durations h1, h2 (exact for a linear rate;
  * it is the 2/3 of any spacing). */
 static inline vsr_vec3 coning2(vsr_vec3 a, vsr_vec3 b, float k)
 { return vmad(vsr_vec3_add(a, b), vsr_vec3_cross(a, b), k); }

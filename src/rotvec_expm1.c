@@ -1,5 +1,5 @@
 /* Q(phi) - 1, the increment of the additive attitude update (seed 4.3's Q
- * minus the identity; ../reference/CONING.md "Float32"). */
+ * minus the identity; docs/coning.md "Float32"). */
 #include <float.h>
 #include <math.h>
 #include "versor/att.h"

@@ -1,5 +1,5 @@
 /* Strapdown attitude integration (src/att.c): every method against the
- * analytic classical-coning truth of CONING.md (short runs of 1e5 samples,
+ * analytic classical-coning truth of docs/coning.md (short runs of 1e5 samples,
  * bounds scaled from the 1000 s targets of bench/accuracy.c), constant rate,
  * jitter, the rate reconstructions and their latency, the methods' orders,
  * the exp(phi) - 1 helper, mid-interval vsr_att_get, input checks, init, and
@@ -82,7 +82,7 @@ static vsr_vec3 cone_step(cone *k, double h, long step)
     return d;
 }
 
-static double eps_n(const cone *k, double h, int n)   /* CONING.md eps_N */
+static double eps_n(const cone *k, double h, int n)   /* docs/coning.md eps_N */
 {
     double a2W = k->alpha * k->alpha * k->Om, x = k->Om * h;
     if (n == 1) return a2W * x * x / 12.0;
@@ -187,7 +187,7 @@ static void test_coning_rate(void)
     vt_measure("rate_trapezoid_drift_over_eps1", st / e1, "");
     vt_measure("rate_cubic_worst_samples_1_2", worst_start, "rad");
     vt_measure("rate_cubic_worst_samples_3_5000", worst_each, "rad");
-    /* bench: 9.6e-9 rad/s for the cubic + CONING2 (CONING.md: ~1e-8) */
+    /* bench: 9.6e-9 rad/s for the cubic + CONING2 (docs/coning.md: ~1e-8) */
     VT_LE(ec2, 2e-8 * k.t + 5e-7);
     VT_LE(ec3, 2e-8 * k.t + 5e-7);
     VT_CHECK(st > 0.7 * e1 && st < 1.3 * e1);   /* the trapezoid's limit, CONING2 after it */

@@ -32,7 +32,7 @@ def quat(d, k):
 
 
 def angle(a, b):
-    """Rotation angle of a^-1 b (CONING.md: e = q_true* q_est)."""
+    """Rotation angle of a^-1 b (docs/coning.md: e = q_true* q_est)."""
     aw, ax, ay, az = a
     bw, bx, by, bz = b
     ew = aw * bw + ax * bx + ay * by + az * bz

@@ -109,7 +109,7 @@ static void check_truth(vsr_scn_kind kind, double duration, double rate, double 
 }
 
 /* Independent closed forms: the cone keeps a constant angle alpha from q0,
- * its formula from CONING.md, and the constant-rate rotation exp(omega t). */
+ * its formula from docs/coning.md, and the constant-rate rotation exp(omega t). */
 static void check_closed_forms(void)
 {
     vsr_scn_config c;
@@ -497,7 +497,7 @@ static void check_faults(void)
 /* ---- double reference of the node's algorithm ----------------------------- */
 
 /* CONING2 on exact increments drifts at the theory's alpha^2 Omega (Omega h)^4 / 60
- * (CONING.md: 4.97e-9 rad/s at 1 deg, 10.0123 Hz, 1 kHz); on rate samples with
+ * (docs/coning.md: 5.00e-9 rad/s at 1 deg, 10.0123 Hz, 1 kHz); on rate samples with
  * the cubic reconstruction it stays near 1e-8 rad/s. */
 static void check_reference(void)
 {

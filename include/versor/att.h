@@ -1,4 +1,4 @@
-/* Strapdown attitude integration (seed 4.4, ../reference/CONING.md): a fixed-
+/* Strapdown attitude integration (seed 4.4, docs/coning.md): a fixed-
  * size integrator fed delta-angle samples (integrating IMUs) or rate samples
  * (MEMS gyros), q_nb propagated as q_nb(t+h) = q_nb(t) (x) Q(phi), phi the
  * body-frame rotation vector over the step.
@@ -84,7 +84,7 @@ void vsr_att_init_recon(vsr_att *s, vsr_quat q0, vsr_att_method method, vsr_att_
  * sample), all samples of equal duration. EULER: q += ½ q⊗Δθ, renormalised.
  * EXACT: q ⊗ Q(Δθ). RK4: one step over two samples on the linear rate that
  * reproduces both increments (k-values from 3Δθ1-Δθ2, Δθ1+Δθ2, 3Δθ2-Δθ1).
- * CONING2/3: the two- and three-sample rotation vectors of CONING.md every 2
+ * CONING2/3: the two- and three-sample rotation vectors of docs/coning.md every 2
  * or 3 samples. This path has no division and no trig below 0.3 rad. After
  * rate samples, the pending rate interval is committed first and the rate
  * history restarts. */
