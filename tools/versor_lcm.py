@@ -3,7 +3,8 @@
 - makes the tools run inside the project venv (.venv) and find the Python
   types that lcm-gen generated from tools/lcmtypes/ (build/lcmgen/python);
 - maps the channels of docs/lcm.md to their types and decodes
-  messages from the bus or from an LCM log (lcm.EventLog);
+  messages from the bus or from an LCM log (read_log: LCM's event-log format,
+  read here so that a log cut short or damaged is counted, see LogReport);
 - quaternion helpers for q_nb (w, x, y, z, Hamilton, body -> NED): Euler
   angles in the aerospace ZYX convention (q = Rz(yaw) Ry(pitch) Rx(roll)) and
   the attitude error angle 2 atan2(|e_v|, |e_w|) of e = conj(q_true) q_est;
@@ -126,15 +127,107 @@ def run_main(main, tool):
         return 2
 
 
-def read_log(path):
-    """Yields (log_timestamp_us, channel, message or None) for every event of an LCM log."""
+# An event: sync word, event number, timestamp (us), channel length, data length
+# (big-endian), then the channel name and the data.
+EVENT_HEADER = struct.Struct(">Iqqii")
+EVENT_SYNC = struct.unpack(">I", LOG_SYNC)[0]
+MAX_CHANNEL_LEN = 1000   # LCM's reader refuses a channel length outside 1..999
+
+
+def _count(n, word):
+    return "%d %s%s" % (n, word, "" if n == 1 else "s")
+
+
+class LogReport:
+    """What reading a log found besides its whole events; complete once the log was read to its end."""
+
+    def __init__(self):
+        self.path = None
+        self.events = 0     # whole events read
+        self.trailing = 0   # bytes after the last whole event: the log is cut short
+        self.skipped = 0    # bytes between whole events that are no event, skipped up to the next sync word
+        self.gaps = 0       # places where bytes were skipped
+
+    def problem(self):
+        """What is wrong with the log in one sentence, or None when it is whole."""
+        parts = []
+        if self.trailing:
+            parts.append("is cut short: the last %s not a whole event"
+                         % ("byte is" if self.trailing == 1 else "%d bytes are" % self.trailing))
+        if self.skipped:
+            parts.append("%s skipped %s between events (%s), not part of any event"
+                         % ("and" if parts else "is damaged:", _count(self.skipped, "byte"),
+                            _count(self.gaps, "place")))
+        if not parts:
+            return None
+        return "%s %s (read %s)" % (self.path, ", ".join(parts), _count(self.events, "event"))
+
+    def warn(self, tool):
+        """Prints the one warning line when the log is not whole; True when it printed."""
+        p = self.problem()
+        if p:
+            sys.stderr.write("%s: warning: %s\n" % (tool, p))
+        return p is not None
+
+
+def _next_sync(f, start):
+    """Offset of the next sync word at or after start; None when there is none."""
+    f.seek(start)
+    base, buf = start, b""
+    while True:
+        chunk = f.read(1 << 16)
+        if not chunk:
+            return None
+        buf += chunk
+        i = buf.find(LOG_SYNC)
+        if i >= 0:
+            return base + i
+        keep = min(3, len(buf))   # a sync word may straddle two chunks
+        base += len(buf) - keep
+        buf = buf[len(buf) - keep:]
+
+
+def read_events(path, report=None):
+    """Yields (log_timestamp_us, channel, data) for every whole event of an LCM log, in order.
+
+    LCM's lcm.EventLog is not used for reading: it ends silently at an event
+    cut short, and it drops a whole event that garbage follows and everything
+    after that garbage. Here bytes that are not a whole event are skipped up to
+    the next sync word (as LCM resyncs) and counted in report (a LogReport)."""
     check_log(path)
-    log = lcm.EventLog(path, "r")
-    try:
-        for ev in log:
-            yield ev.timestamp, ev.channel, decode(ev.channel, ev.data)
-    finally:
-        log.close()
+    rep = report if report is not None else LogReport()
+    rep.path = path
+    with open(path, "rb") as f:
+        size = os.fstat(f.fileno()).st_size   # a log still being written is read up to here
+        pos = end = 0   # where the next event may start; the end of the last whole event
+        while pos is not None and pos < size:
+            f.seek(pos)
+            head = f.read(EVENT_HEADER.size)
+            whole = False
+            if len(head) == EVENT_HEADER.size:
+                sync, _, ts, clen, dlen = EVENT_HEADER.unpack(head)
+                stop = pos + EVENT_HEADER.size + clen + dlen
+                if sync == EVENT_SYNC and 0 < clen < MAX_CHANNEL_LEN and dlen >= 0 and stop <= size:
+                    body = f.read(clen + dlen)
+                    whole = len(body) == clen + dlen   # the file may have shrunk meanwhile
+            if not whole:
+                pos = _next_sync(f, pos + 1)
+                continue
+            if pos > end:
+                rep.skipped += pos - end
+                rep.gaps += 1
+            rep.events += 1
+            pos = end = stop
+            # a channel name that is not UTF-8 is kept as a foreign channel, not a crash
+            yield ts, body[:clen].decode("utf-8", "replace"), body[clen:]
+        rep.trailing = size - end
+
+
+def read_log(path, report=None):
+    """Yields (log_timestamp_us, channel, message or None) for every whole event of an
+    LCM log; report (a LogReport) counts what is not a whole event (see read_events)."""
+    for ts, channel, data in read_events(path, report):
+        yield ts, channel, decode(channel, data)
 
 
 def is_lcm_log(path):
