@@ -162,6 +162,10 @@ class LogReport:
             return None
         return "%s %s (read %s)" % (self.path, ", ".join(parts), _count(self.events, "event"))
 
+    def damage(self):
+        """"cut short", "damaged", "cut short and damaged", or None when the log is whole."""
+        return " and ".join(k for k, n in (("cut short", self.trailing), ("damaged", self.skipped)) if n) or None
+
     def warn(self, tool):
         """Prints the one warning line when the log is not whole; True when it printed."""
         p = self.problem()
