@@ -222,8 +222,8 @@ def read_events(path, report=None):
                 rep.gaps += 1
             rep.events += 1
             pos = end = stop
-            # a channel name that is not UTF-8 is kept as a foreign channel, not a crash
-            yield ts, body[:clen].decode("utf-8", "replace"), body[clen:]
+            # a channel name that is not UTF-8 is kept (as \xNN, printable anywhere) as a foreign channel
+            yield ts, body[:clen].decode("utf-8", "backslashreplace"), body[clen:]
         rep.trailing = size - end
 
 
