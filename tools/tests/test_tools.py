@@ -16,6 +16,10 @@ LCM traffic stays there, then checks:
   - tools that must fail do: a log without attitude, undecodable messages;
   - hostile logs: a payload cut short, seqs repeated by a restart, a zero
     quaternion, and missing / directory / text inputs (exit 2, one line);
+  - logs cut short (in the sync word, the header, the channel name, the
+    data, at an event boundary) and damaged in the middle (garbage, half an
+    event, zeros at the end, a channel name that is not UTF-8): every tool
+    warns in one line, keeps its output for the whole events, exits 0;
   - lcm-spy: the types jar holds versor/*.class, lcm-spy loads the 5 types,
     and (when Xvfb is there) opens its window and survives live traffic.
 Last line: "N passed, N failed".
@@ -284,10 +288,22 @@ def test_log(path, workdir, tag):
         check("%s: monitor's attitude rate over the log ~ %g Hz" % (tag, MTL.RATE_HZ),
               mr is not None and 0.7 * MTL.RATE_HZ < float(mr.group(1)) < 1.3 * MTL.RATE_HZ, mr and mr.group(0))
 
+    # an intact log: the tools' reader sees what LCM's sees, and no tool warns
+    ev = V.lcm.EventLog(path, "r")
+    lcm_events = [(e.timestamp, e.channel, e.data) for e in ev]
+    ev.close()
+    enc = lambda m: m.encode() if m is not None else None  # noqa: E731
+    check("%s: read_log reads the events lcm.EventLog reads, in order (%d)" % (tag, len(lcm_events)),
+          [(ts, ch, enc(m)) for ts, ch, m in V.read_log(path)]
+          == [(ts, ch, enc(V.decode(ch, d))) for ts, ch, d in lcm_events]
+          and os.path.getsize(path) == sum(28 + len(ch) + len(d) for _, ch, d in lcm_events))
+    check("%s: monitor does not warn about a whole log" % tag, "warning" not in r.stderr, r.stderr.strip())
+
     # lcmlog2csv (joined)
     csv_path = os.path.join(workdir, tag + ".csv")
     r = tool("lcmlog2csv", path, "-o", csv_path)
     check("%s: lcmlog2csv exits 0" % tag, r.returncode == 0, r.stderr.strip())
+    check("%s: lcmlog2csv does not warn about a whole log" % tag, "warning" not in r.stderr, r.stderr.strip())
     with open(csv_path, newline="") as f:
         rows = list(csv.DictReader(f))
     check("%s: one CSV row per attitude message (%d)" % (tag, n_att), len(rows) == n_att, str(len(rows)))
@@ -443,6 +459,145 @@ def test_hostile(workdir):
                   "rc %d: %s" % (r.returncode, r.stderr[-200:]))
 
 
+def write_pairs_log(path, n):
+    """A real log of n truth/attitude pairs (seq 0..n-1); returns the end offset of every event."""
+    log = V.lcm.EventLog(path, "w", overwrite=True)
+    ends, pos = [], 0
+    for s in range(n):
+        for ch, m in ((V.CH_TRUTH, _truth(s, s * 10000, (1, 0, 0, 0))),
+                      (V.CH_ATTITUDE, _att(s, s * 10000, (1, 0, 0, 0)))):
+            data = m.encode()
+            log.write_event(1000 * (len(ends) + 1), ch, data)
+            pos += 28 + len(ch) + len(data)   # LCM's 28-byte event header, channel, data
+            ends.append(pos)
+    log.close()
+    return ends
+
+
+def warnings(r):
+    return [line for line in r.stderr.splitlines() if "warning" in line]
+
+
+def test_cut_short(workdir):
+    print("logs cut short or damaged: one warning line, the whole events still out")
+    whole = os.path.join(workdir, "pairs.lcmlog")
+    ends = write_pairs_log(whole, 10)   # 20 events: truth seq k then attitude seq k
+    check("the log is 20 events of a 28-byte header, channel and data", os.path.getsize(whole) == ends[-1],
+          "%d != %d" % (os.path.getsize(whole), ends[-1]))
+    data = open(whole, "rb").read()
+    b = ends[15]   # after 16 whole events: 8 pairs; the 17th is a truth record
+    cuts = (("exactly at an event boundary", b), ("1 byte into the sync word", b + 1),
+            ("3 bytes into the sync word", b + 3), ("inside the header", b + 20),
+            ("inside the channel name", b + 28 + 5), ("inside the data", b + 28 + len(V.CH_TRUTH) + 10),
+            ("1 byte short of the event's end", ends[16] - 1))
+    for what, cut in cuts:
+        path = os.path.join(workdir, "cut-%d.lcmlog" % cut)
+        with open(path, "wb") as f:
+            f.write(data[:cut])
+        left = cut - b
+        want = ("%s is cut short: the last %s not a whole event (read 16 events)"
+                % (path, "byte is" if left == 1 else "%d bytes are" % left)) if left else None
+        out = os.path.join(workdir, "cut-%d.csv" % cut)
+        r = tool("lcmlog2csv", path, "-o", out)
+        rows = list(csv.DictReader(open(out))) if os.path.exists(out) else []
+        check("cut %s: lcmlog2csv exits 0 with the 8 whole attitude rows (seq 0-7)" % what,
+              r.returncode == 0 and [x["seq"] for x in rows] == [str(s) for s in range(8)],
+              "rc %d, %d rows: %s" % (r.returncode, len(rows), r.stderr[-300:]))
+        check("cut %s: lcmlog2csv %s" % (what, "warns in one line" if want else "does not warn"),
+              warnings(r) == (["lcmlog2csv: warning: " + want] if want else []), r.stderr.strip())
+        if want:
+            check("cut %s: lcmlog2csv's summary says the log is cut short" % what,
+                  "8 attitude rows, 8 joined with truth (100.0%), 0 with imu (from a log cut short)" in r.stderr,
+                  r.stderr.strip())
+        r = tool("versor-monitor", "--log", path)
+        m = re.search(r"messages      : attitude (\d+) @ [0-9.]+ Hz\s+truth (\d+)", r.stdout)
+        check("cut %s: monitor --log exits 0 and shows the 8 whole pairs" % what,
+              r.returncode == 0 and m is not None and m.groups() == ("8", "8"),
+              "rc %d: %s" % (r.returncode, (m.group(0) if m else r.stdout[-300:])))
+        check("cut %s: monitor %s" % (what, "warns in one line, on stderr and on its log line" if want
+                                      else "does not warn"),
+              r.stderr.strip().splitlines() == (["versor-monitor: warning: " + want] if want else [])
+              and r.stdout.startswith("log           : %s\n" % (want or path)),
+              r.stderr.strip() + " | " + (r.stdout.splitlines() or [""])[0])
+
+    # the other tools on one cut inside the data and on the boundary
+    for what, cut in (cuts[5], cuts[0]):
+        path = os.path.join(workdir, "cut-%d.lcmlog" % cut)
+        want = ("%s is cut short: the last %d bytes are not a whole event (read 16 events)"
+                % (path, cut - b)) if cut > b else None
+        chdir = os.path.join(workdir, "cut-%d-channels" % cut)
+        r = tool("lcmlog2csv", path, "--channels", chdir)
+        att_csv = os.path.join(chdir, V.CH_ATTITUDE + ".csv")
+        one = "one warning" if want else "no warning"
+        check("cut %s: lcmlog2csv --channels exits 0, 8 attitude rows, %s" % (what, one),
+              r.returncode == 0 and os.path.exists(att_csv) and sum(1 for _ in open(att_csv)) == 9
+              and warnings(r) == (["lcmlog2csv: warning: " + want] if want else [])
+              and ("(from a log cut short)" in r.stderr) == bool(want), r.stderr.strip())
+        png = os.path.join(workdir, "cut-%d.png" % cut)
+        r = tool("plot-run", path, "-o", png, timeout=120)
+        check("cut %s: plot-run exits 0, draws the PNG, %s" % (what, one),
+              r.returncode == 0 and png_size(png) is not None
+              and warnings(r) == (["plot-run: warning: " + want] if want else []), r.stderr.strip()[-300:])
+        simdir = os.path.join(workdir, "cut-%d-sim" % cut)
+        os.makedirs(simdir, exist_ok=True)
+        run_log = os.path.join(simdir, "run.lcmlog")
+        with open(run_log, "wb") as f:
+            f.write(data[:cut])
+        want_sim = want.replace(path, run_log) if want else None
+        r = tool("sim-summary", "--dir", simdir)
+        txt = os.path.join(simdir, "summary.txt")
+        summary = open(txt).read() if os.path.exists(txt) else ""
+        check("cut %s: sim-summary exits 0, counts 8 attitude, %s" % (
+              what, "warns, says it in summary.txt" if want else "no warning, no log line"),
+              r.returncode == 0 and "8 attitude, 8 truth" in summary
+              and r.stderr.strip().splitlines() == (["sim-summary: warning: " + want_sim] if want else [])
+              and (("  log:        %s\n" % want_sim) in summary if want else "  log:" not in summary),
+              "rc %d: %s | %s" % (r.returncode, r.stderr.strip(), summary[-300:]))
+        # (no sim.out / node.out here: other checks fail too, so only this check's line tells)
+        r = tool("sim-summary", "--dir", simdir, "--check")
+        line = ("  FAIL run.lcmlog is whole, every byte in a whole event (it is cut short)" if want
+                else "  ok   run.lcmlog is whole, every byte in a whole event")
+        check("cut %s: sim-summary --check %s 'run.lcmlog is whole'" % (what, "fails" if want else "passes"),
+              r.returncode == 1 and line + "\n" in r.stdout, r.stdout[-400:])
+
+    # damage in the middle: LCM's EventLog stops there; the tools skip to the next sync word
+    cases = (("9 bytes of garbage after the 6th event", data[:ends[5]] + b"garbage!!" + data[ends[5]:],
+              "is damaged: skipped 9 bytes between events (1 place), not part of any event (read 20 events)", 10, 10),
+             ("half an event in the middle, zeros at the end",
+              data[:ends[5]] + data[ends[5]:ends[5] + 16] + data[ends[6]:] + bytes(50),
+              "is cut short: the last 50 bytes are not a whole event, and skipped 16 bytes between events "
+              "(1 place), not part of any event (read 19 events)", 10, 9))
+    for n, (what, content, want, n_att, n_truth) in enumerate(cases):
+        path = os.path.join(workdir, "damaged-%d.lcmlog" % n)
+        with open(path, "wb") as f:
+            f.write(content)
+        out = os.path.join(workdir, "damaged-%d.csv" % n)
+        r = tool("lcmlog2csv", path, "-o", out)
+        rows = list(csv.DictReader(open(out))) if os.path.exists(out) else []
+        check("%s: lcmlog2csv exits 0 with all %d attitude rows, one warning" % (what, n_att),
+              r.returncode == 0 and len(rows) == n_att
+              and warnings(r) == ["lcmlog2csv: warning: %s %s" % (path, want)],
+              "rc %d, %d rows: %s" % (r.returncode, len(rows), r.stderr.strip()))
+        r = tool("versor-monitor", "--log", path)
+        m = re.search(r"messages      : attitude (\d+) @ [0-9.]+ Hz\s+truth (\d+)", r.stdout)
+        check("%s: monitor shows attitude %d, truth %d, one warning" % (what, n_att, n_truth),
+              r.returncode == 0 and m is not None and m.groups() == (str(n_att), str(n_truth))
+              and r.stderr.strip().splitlines() == ["versor-monitor: warning: %s %s" % (path, want)],
+              r.stderr.strip() + " | " + (m.group(0) if m else r.stdout[-300:]))
+
+    # a channel name that is not UTF-8 (LCM's EventLog raises UnicodeDecodeError on it)
+    path = os.path.join(workdir, "bad-channel.lcmlog")
+    bad = bytearray(data)
+    bad[ends[3] + 28] = 0xFF   # the first byte of the 5th event's channel name
+    with open(path, "wb") as f:
+        f.write(bytes(bad))
+    r = tool("versor-monitor", "--log", path)
+    check("a channel name that is not UTF-8: monitor counts it as a foreign channel, no traceback",
+          r.returncode == 0 and "Traceback" not in r.stderr and "undecodable 0" in r.stdout
+          and "other         : \\xffERSOR_TRUTH=1" in r.stdout and not warnings(r),
+          r.stderr[-300:] + r.stdout[-300:])
+
+
 def start_xvfb(xvfb, errlog):
     """Starts Xvfb on a free display (not 0: other sessions may use the low ones);
     returns (process, ":N") once a client can connect, or (None, None)."""
@@ -539,6 +694,7 @@ def main():
     test_replay(os.path.abspath(args.log), args.lcm_logplayer)
     test_failures(args.workdir)
     test_hostile(args.workdir)
+    test_cut_short(args.workdir)
     test_lcm_spy(tel, args.workdir)
     print("%d passed, %d failed" % (passed, failed))
     return 0 if failed == 0 else 1
