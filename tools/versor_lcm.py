@@ -448,11 +448,11 @@ class RunState:
                         self.err_rms_deg, self.err_max_deg if self.joined > self.err_invalid else math.nan,
                         self.joined, ("  (%d with a zero or non-finite q: not in mean/rms/max)" % self.err_invalid)
                         if self.err_invalid else ""))
+        else:
+            L.append("error (deg)   : no attitude/truth pair with the same seq")
         if self.unjoined_dropped:
             L.append("join          : %d records waited for their partner beyond the %d kept per side and were "
                      "dropped unjoined" % (self.unjoined_dropped, self.JOIN_KEEP))
-        else:
-            L.append("error (deg)   : no attitude/truth pair with the same seq")
         if imu is not None:
             L.append("imu           : seq %d  gyro %+.5f %+.5f %+.5f rad/s  accel %+.4f %+.4f %+.4f m/s2%s  flags 0x%x"
                      % ((imu.seq,) + tuple(imu.gyro) + tuple(imu.accel)

@@ -281,6 +281,8 @@ def test_log(path, workdir, tag):
                   r"  max ([0-9.]+)  joined (\d+)", out)
     check("%s: monitor joins %d attitude/truth pairs by seq" % (tag, joinable),
           m is not None and int(m.group(5)) == joinable, m.group(0) if m else out)
+    check("%s: monitor prints one error line, not also 'no pair'" % tag,
+          out.count("error (deg)   :") == 1 and "no attitude/truth pair" not in out, out[-600:])
     if synthetic and m:
         check("%s: monitor error = the known perturbation %.6f deg" % (tag, perturb_deg),
               all(near(float(m.group(k)), perturb_deg, 2e-5) for k in (1, 2, 3, 4)), m.group(0))
