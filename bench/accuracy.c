@@ -397,7 +397,7 @@ int main(int argc, char **argv)
 
     coning c = coning_make(1.0, 10.0123, 1e-3);
     out("# versor attitude integration: accuracy\n\n");
-    out("Classical coning (CONING.md): alpha = 1 deg, f = 10.0123 Hz, q0 = 130 deg about (1, 2, 3), "
+    out("Classical coning (docs/coning.md): alpha = 1 deg, f = 10.0123 Hz, q0 = 130 deg about (1, 2, 3), "
         "exact delta-angles at 1 kHz, %ld samples (%.3f s). Error = angle of truth* (x) estimate.\n\n", N_LONG, N_LONG * c.h);
     out("## Delta-angle input, every method\n\n");
     out("| method | drift, double (rad/s) | theory (rad/s) | drift/theory | error double 1000 s | float drift (rad/s) | float error 60 s | float error 1000 s | naive float 1000 s | max abs(norm - 1) |\n");
