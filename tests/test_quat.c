@@ -214,6 +214,18 @@ static void test_angle(void)
     for (int k = 0; k < 5; k++)
         VT_NEAR(vsr_quat_angle_between(vsr_quat_scale(a, scales[k][0]), vsr_quat_scale(b, scales[k][1])), 1.0, 8 * EPS);
     VT_NEAR(vsr_quat_angle_between(vsr_quat_make(0, 0, 0, 0), b), 0, 0);   /* zero -> 0 */
+    /* The top of [0, pi] is pi rounded to float (README "Conventions"):
+     * reached at exactly pi, never exceeded, also for w = -0 */
+    const float pi_f = 3.14159274f;
+    VT_CHECK(vsr_quat_angle(vsr_quat_make(0, 1, 0, 0)) == pi_f && vsr_quat_angle(vsr_quat_make(-0.0f, 0, 0, -2)) == pi_f);
+    VT_CHECK(vsr_quat_angle_between(vsr_quat_identity(), vsr_quat_make(0, 0, 1, 0)) == pi_f);
+    bool top_ok = true;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_quat u = draw_unit_quat(&r);
+        u.w *= 1e-6f;   /* near pi */
+        top_ok = top_ok && vsr_quat_angle(u) <= pi_f && vsr_quat_angle_between(vsr_quat_identity(), u) <= pi_f;
+    }
+    VT_CHECK(top_ok);
 }
 
 static void test_parallel_perpendicular(void)
