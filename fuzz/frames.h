@@ -28,6 +28,7 @@ typedef struct {
     vsr_imu_kind kind;
     vsr_can_ids ids;
     uint64_t rx;              /* host clock, us */
+    uint64_t rx_max;          /* the latest host time handed to the sink or poll so far */
     uint64_t t_us;            /* the stream's sensor time, us (the classic wire keeps the low 32 bits) */
     uint32_t seq;
     uint8_t  counter;
@@ -67,6 +68,7 @@ static void fb_send_as(fb_bus *b, const vsr_can_frame *f, bool own)
     size_t tail = (size_t)(h->data + used - (uint8_t *)h);
     ASAN_POISON_MEMORY_REGION((uint8_t *)h + tail, sizeof *h - tail);
     b->sink(b->ctx, h, b->rx);
+    if (b->rx > b->rx_max) b->rx_max = b->rx;
     ASAN_UNPOISON_MEMORY_REGION((uint8_t *)h + tail, sizeof *h - tail);
     free(h);
     b->hist[b->hist_next] = *f;
@@ -217,7 +219,7 @@ static bool fb_step(fb_bus *b, fz_in *in)
     case 13: {  /* host clock: forwards (poll), or backwards */
         uint32_t d = (op & 0x10u) ? fz_u32(in) : fz_u16(in);
         if (op & 0x20u) b->rx -= d < b->rx ? d : 0u;
-        else { b->rx += d; b->poll(b->ctx, b->rx); }
+        else { b->rx += d; b->poll(b->ctx, b->rx); if (b->rx > b->rx_max) b->rx_max = b->rx; }
         break;
     }
     case 14: {  /* sensor time: a jump ahead (any size: u32 wraps), backwards, or lost samples */

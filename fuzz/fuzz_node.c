@@ -186,8 +186,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (opt & 1u) b.t_us = 0x100000000ull - 30000u;   /* 30 ms before the u32 us wrap */
     for (int k = 0; k < 3000 && fb_step(&b, &in); k++) {}
 
-    /* Recovery: silence, then the clean stream. */
-    b.rx += 200000u;
+    /* Recovery: silence, then the clean stream. The silence starts from the
+     * latest host time the node has seen (the program may have turned the
+     * clock back) and after a poll past the assembler's timeout, which gives
+     * up what it held and releases completed samples held behind it: a
+     * sample released by a poll counts as received at the poll (node.h), so
+     * without it the silence would end at the recovery's own poll and the
+     * node would rightly take the stream's old samples for late copies (F10). */
+    uint64_t t0 = (b.rx > b.rx_max ? b.rx : b.rx_max) + (uint64_t)c->n.cfg.can.timeout_us + 1u;
+    poll_cb(c, t0);
+    b.rx = t0 + 200000u;
     poll_cb(c, b.rx);
     const vsr_node_config *nc = &c->n.cfg;
     unsigned n_settle = (unsigned)nc->resync_n + (unsigned)nc->healthy_n + 40u;

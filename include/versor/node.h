@@ -171,7 +171,10 @@ bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg);
  * released together). Any frame, any sequence, any time is safe. */
 size_t vsr_node_push_frame(vsr_node *n, const vsr_can_frame *f, uint64_t rx_time_us);
 /* Call when no frame arrived for a while: gives up timed-out partial samples
- * (may release held ones: returns new records) and detects stale input. */
+ * (may release held ones: returns new records) and detects stale input. A
+ * sample it releases is taken as received at now_us (the input counts as
+ * live then), so poll at least every can.timeout_us or so while the bus is
+ * quiet: a poll long after the frames arrived makes a silence look shorter. */
 size_t vsr_node_poll(vsr_node *n, uint64_t now_us);
 /* Takes the oldest output record; false when none. */
 bool vsr_node_pop_output(vsr_node *n, vsr_node_output *out);
