@@ -31,25 +31,36 @@ extern "C" {
 /* An open LCM publisher (opaque). */
 typedef struct vsr_tel vsr_tel;
 
-/* The node's counters, totals since start, as published on VERSOR_HEALTH
- * (node_health_t without utime, which vsr_tel_health stamps). Reject classes
- * as in docs/can.md; which node counters each field adds: docs/lcm.md. */
+/* The node's counters, totals since start (frames_pending: a gauge), as
+ * published on VERSOR_HEALTH (node_health_t without utime, which
+ * vsr_tel_health stamps), in the type's order. One field per reject class of
+ * docs/can.md; each field's node counter: docs/lcm.md. Frame account:
+ * frames_received == frames_used + frames_pending + rx_bad_crc .. rx_incomplete_frames. */
 typedef struct vsr_tel_health_rec {
-    int64_t frames_received;   /* CAN frames read from the socket */
-    int64_t rx_bad_crc;        /* frames rejected: CRC mismatch */
-    int64_t rx_bad_length;     /* frames rejected: wrong length */
-    int64_t rx_unknown_id;     /* frames rejected: identifier not ours */
-    int64_t rx_duplicate;      /* frames rejected: repeated counter */
-    int64_t rx_counter_jump;   /* counter jumps (samples lost in between) */
-    int64_t rx_time_backwards; /* samples rejected: time went backwards */
-    int64_t rx_incomplete;     /* samples dropped: never completed */
-    int64_t samples_ok;        /* samples assembled and used */
-    int64_t samples_lost;      /* samples missing according to counter / seq */
-    int64_t gaps_bridged;      /* short gaps integrated over */
-    int64_t invalid_periods;   /* times the output went invalid */
-    int64_t kernel_drops;      /* socket drops (SO_RXQ_OVFL) */
-    int64_t worst_latency_us;  /* worst receive-to-publish latency, us */
-    int64_t mean_latency_us;   /* mean receive-to-publish latency, us */
+    int64_t frames_received;      /* frames read from the socket and pushed to the node */
+    int64_t frames_used;          /* frames of samples emitted, plus late MAG frames */
+    int64_t frames_pending;       /* frames now in partial samples (a gauge) */
+    int64_t rx_bad_crc;           /* frames rejected: CRC mismatch */
+    int64_t rx_bad_length;        /* frames rejected: our identifier, wrong length */
+    int64_t rx_unknown_id;        /* frames rejected: identifier not ours, extended id */
+    int64_t rx_wrong_format;      /* frames rejected: wrong FD flag or encoding */
+    int64_t rx_error_frames;      /* frames rejected: error frames */
+    int64_t rx_remote_frames;     /* frames rejected: remote requests */
+    int64_t rx_bad_counter;       /* frames rejected: classic counter 15 */
+    int64_t rx_duplicate;         /* frames rejected: frame type repeated for one counter */
+    int64_t rx_incomplete_frames; /* frames rejected: of samples never completed */
+    int64_t rx_incomplete;        /* samples given up, never completed */
+    int64_t rx_counter_jump;      /* samples whose counter is not the previous + 1 */
+    int64_t rx_time_backwards;    /* samples dropped: time went backwards */
+    int64_t samples_ok;           /* samples taken in time order */
+    int64_t samples_duplicate;    /* samples dropped: same seq and time again */
+    int64_t samples_invalid;      /* samples not integrated: sensor-invalid */
+    int64_t samples_lost;         /* samples (seqs) passed over */
+    int64_t gaps_bridged;         /* gaps of 1..bridge_max samples integrated over */
+    int64_t invalid_periods;      /* times the status entered INVALID */
+    int64_t kernel_drops;         /* frames dropped by the kernel (SO_RXQ_OVFL) */
+    int64_t worst_latency_us;     /* worst receive-to-publish latency, us */
+    int64_t mean_latency_us;      /* mean receive-to-publish latency, us */
 } vsr_tel_health_rec;
 
 /* Opens an LCM publisher on url; NULL url means $LCM_DEFAULT_URL or LCM's

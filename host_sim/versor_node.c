@@ -72,15 +72,24 @@ static void fill_health(const vsr_node *node, const node_stats *st, vsr_tel_heal
 {
     const vsr_node_health *h = vsr_node_get_health(node);
     memset(r, 0, sizeof *r);
-    r->frames_received = (int64_t)st->socket_frames;
+    r->frames_received = (int64_t)st->socket_frames;   /* each one pushed: == can.frames_rx */
+    r->frames_used = h->can.frames_used;
+    r->frames_pending = h->can.frames_pending;
     r->rx_bad_crc = h->can.bad_crc;
     r->rx_bad_length = h->can.bad_len;
-    r->rx_unknown_id = (int64_t)h->can.unknown_id + h->can.wrong_format + h->can.err_frames + h->can.rtr_frames;
-    r->rx_duplicate = (int64_t)h->can.duplicates + h->dup_samples;
+    r->rx_unknown_id = h->can.unknown_id;
+    r->rx_wrong_format = h->can.wrong_format;
+    r->rx_error_frames = h->can.err_frames;
+    r->rx_remote_frames = h->can.rtr_frames;
+    r->rx_bad_counter = h->can.bad_counter;
+    r->rx_duplicate = h->can.duplicates;
+    r->rx_incomplete_frames = h->can.incomplete_frames;
+    r->rx_incomplete = h->can.incomplete_samples;
     r->rx_counter_jump = h->can.counter_jumps;
     r->rx_time_backwards = h->time_backwards;
-    r->rx_incomplete = h->can.incomplete_samples;
     r->samples_ok = h->samples_ok;
+    r->samples_duplicate = h->dup_samples;
+    r->samples_invalid = h->samples_invalid;
     r->samples_lost = h->samples_lost;
     r->gaps_bridged = h->gaps_bridged;
     r->invalid_periods = h->invalid_periods;
