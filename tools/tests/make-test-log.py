@@ -20,7 +20,8 @@ What it publishes for sample k = 0..N-1 (seq = 1000 + k, sample_time_us =
                    every 7th sample is sent as -q_est (same rotation). status DEGRADED for
                    k in [100, 110), else VALID.
   VERSOR_IMU       gyro = omega_b, accel = gravity in body, mag every 4th sample.
-  VERSOR_HEALTH    at 2 Hz and at the end, counters growing with the samples.
+  VERSOR_HEALTH    at 2 Hz and at the end, counters growing with the samples; its
+                   frame account closes (received = used + pending + rejected).
   VERSOR_SIM       at 2 Hz, done = 1 in the last one; scenario SCENARIO names the
                    perturbation so tests can check it.
 """
@@ -76,16 +77,22 @@ def rotate_inv(q, v):
 
 
 def health(k):
+    """Counters after k samples; the frame account closes: received = used + pending + rejects."""
     h = V.versor.node_health_t()
     h.utime = int(time.time() * 1e6)
-    h.frames_received = 3 * k + k // 4
-    h.samples_ok = k
+    h.frames_used = 3 * k + k // 4            # TIME, GYRO, ACCEL per sample, MAG every 4th
+    h.frames_pending = 2 if k % 100 == 50 else 0   # a gauge: a sample half in at k = 50, 150
     h.rx_bad_crc = k // 60
+    h.rx_unknown_id = k // 100
     h.rx_duplicate = k // 90
+    h.rx_incomplete = k // 150                 # samples given up ...
+    h.rx_incomplete_frames = 2 * (k // 150)    # ... with the 2 frames each that came
+    h.frames_received = (h.frames_used + h.frames_pending + h.rx_bad_crc + h.rx_unknown_id
+                         + h.rx_duplicate + h.rx_incomplete_frames)
+    h.samples_ok = k
     h.rx_counter_jump = 1 if k > 120 else 0
     h.samples_lost = 2 if k > 120 else 0
     h.gaps_bridged = 1 if k > 120 else 0
-    h.rx_incomplete = k // 150
     h.worst_latency_us = 180 + k // 10
     h.mean_latency_us = 45
     return h
@@ -96,9 +103,10 @@ def sim(k, n, t, done):
     s.utime = int(time.time() * 1e6)
     s.scenario = SCENARIO
     s.sim_time = t
-    s.frames_sent = 3 * k + k // 4
+    hk = health(k)
+    s.frames_sent = hk.frames_received        # every frame sent was received (no kernel drops)
     s.samples_sent = k
-    s.faults_injected = k // 60
+    s.faults_injected = hk.rx_bad_crc + hk.rx_unknown_id + hk.rx_duplicate + hk.rx_incomplete
     s.done = 1 if done else 0
     return s
 
