@@ -90,6 +90,28 @@ STATUS_NAMES = {
 # node_health_t counters in declaration order (everything but utime).
 HEALTH_FIELDS = [f for f in versor.node_health_t.__slots__ if f != "utime"]
 
+# The frame reject classes of node_health_t (docs/lcm.md) and their short names:
+# frames_received = frames_used + frames_pending + the sum of these.
+FRAME_REJECTS = (("crc", "rx_bad_crc"), ("length", "rx_bad_length"), ("id", "rx_unknown_id"),
+                 ("format", "rx_wrong_format"), ("error", "rx_error_frames"),
+                 ("remote", "rx_remote_frames"), ("counter", "rx_bad_counter"),
+                 ("duplicate", "rx_duplicate"), ("incomplete", "rx_incomplete_frames"))
+
+
+def frame_account(h):
+    """(rejected, unaccounted) of a node_health_t: unaccounted = received - used - pending - rejected."""
+    rejected = sum(getattr(h, f) for _, f in FRAME_REJECTS)
+    return rejected, h.frames_received - h.frames_used - h.frames_pending - rejected
+
+
+def frames_line(h):
+    """The frame account of a node_health_t on one line; it ends in UNACCOUNTED n unless it closes."""
+    rejected, left = frame_account(h)
+    return ("frames        : received %d = used %d + pending %d + rejected %d (%s)%s"
+            % (h.frames_received, h.frames_used, h.frames_pending, rejected,
+               ", ".join("%s %d" % (k, getattr(h, f)) for k, f in FRAME_REJECTS),
+               "  UNACCOUNTED %d" % left if left else ""))
+
 LOG_SYNC = b"\xed\xa1\xda\x01"
 
 
@@ -460,8 +482,9 @@ class RunState:
                            imu.flags & 0xffffffff)))
         if hl is not None:
             L.append("node health   :")
+            L.append(frames_line(hl))
             for i in range(0, len(HEALTH_FIELDS), 3):
-                L.append("  " + "  ".join("%-17s %10d" % (f, getattr(hl, f))
+                L.append("  " + "  ".join("%-20s %9d" % (f, getattr(hl, f))
                                           for f in HEALTH_FIELDS[i:i + 3]))
         if sim is not None:
             L.append("simulator     : scenario %s  sim_time %.3f s  frames %d  samples %d  faults %d%s"
