@@ -16,6 +16,10 @@ LCM traffic stays there, then checks:
   - tools that must fail do: a log without attitude, undecodable messages;
   - hostile logs: a payload cut short, seqs repeated by a restart, a zero
     quaternion, and missing / directory / text inputs (exit 2, one line);
+  - the frame account of VERSOR_HEALTH (received = used + pending + rejected):
+    the monitor's frames line closes on the fresh and the committed log, says
+    UNACCOUNTED n on health messages that do not close, and sim-summary
+    --check fails on those and on a node exit report that differs;
   - logs cut short (in the sync word, the header, the channel name, the
     data, at an event boundary) and damaged in the middle (garbage, half an
     event, zeros at the end, a channel name that is not UTF-8): every tool
@@ -73,6 +77,21 @@ def tool(name, *args, timeout=60):
 
 def near(a, b, tol):
     return a is not None and b is not None and abs(a - b) <= tol
+
+
+def want_frames_line(h):
+    """The monitor's frames line for node_health_t h, worked out here from the field names."""
+    rej = (h.rx_bad_crc, h.rx_bad_length, h.rx_unknown_id, h.rx_wrong_format, h.rx_error_frames,
+           h.rx_remote_frames, h.rx_bad_counter, h.rx_duplicate, h.rx_incomplete_frames)
+    left = h.frames_received - h.frames_used - h.frames_pending - sum(rej)
+    return ("frames        : received %d = used %d + pending %d + rejected %d (crc %d, length %d, id %d, "
+            "format %d, error %d, remote %d, counter %d, duplicate %d, incomplete %d)"
+            % ((h.frames_received, h.frames_used, h.frames_pending, sum(rej)) + rej)
+            + ("  UNACCOUNTED %d" % left if left else ""))
+
+
+def frames_lines(out):
+    return [line for line in out.splitlines() if line.startswith("frames        :")]
 
 
 # ---- helpers ---------------------------------------------------------------
@@ -186,6 +205,12 @@ def test_monitor_live(tel_publish):
           m is not None and int(m.group(1)) == 40 and 40.0 < float(m.group(2)) < 150.0, m.group(0) if m else "")
     check("monitor shows health and simulator status",
           "rx_bad_crc" in out and "scenario telemetry-selftest" in out)
+    h = V.versor.node_health_t()
+    for k, f in enumerate(V.HEALTH_FIELDS):
+        setattr(h, f, 1000 * (k + 1) + 40)
+    check("monitor shows tel_publish's frame account, which does not close: UNACCOUNTED",
+          frames_lines(out) == [want_frames_line(h)] and "UNACCOUNTED -" in want_frames_line(h),
+          "%s, want %s" % (frames_lines(out), want_frames_line(h)))
     r = subprocess.run([PY, os.path.join(TOOLS, "versor-monitor"), "--once", "--timeout", "0.5"],
                        capture_output=True, text=True, timeout=20)
     check("monitor --once exits 1 when nothing arrives", r.returncode == 1, r.stderr.strip())
@@ -283,6 +308,11 @@ def test_log(path, workdir, tag):
           m is not None and int(m.group(5)) == joinable, m.group(0) if m else out)
     check("%s: monitor prints one error line, not also 'no pair'" % tag,
           out.count("error (deg)   :") == 1 and "no attitude/truth pair" not in out, out[-600:])
+    last_health = [m for _, ch, m in V.read_log(path) if ch == V.CH_HEALTH and m is not None][-1:]
+    check("%s: monitor's frames line closes (received = used + pending + rejected) on the last health" % tag,
+          last_health and frames_lines(out) == [want_frames_line(last_health[0])]
+          and "UNACCOUNTED" not in out and last_health[0].frames_received > 0,
+          "%s, want %s" % (frames_lines(out), last_health and want_frames_line(last_health[0])))
     if synthetic and m:
         check("%s: monitor error = the known perturbation %.6f deg" % (tag, perturb_deg),
               all(near(float(m.group(k)), perturb_deg, 2e-5) for k in (1, 2, 3, 4)), m.group(0))
@@ -459,6 +489,73 @@ def test_hostile(workdir):
             check("%s: %s exits 2 with one line" % (t, what),
                   r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1,
                   "rc %d: %s" % (r.returncode, r.stderr[-200:]))
+
+
+def _health(received, used, pending, **rejects):
+    h = V.versor.node_health_t()
+    h.frames_received, h.frames_used, h.frames_pending = received, used, pending
+    for f, n in rejects.items():
+        setattr(h, f, n)
+    return h
+
+
+NODE_OUT_KEYS = (("frames_received", "socket_frames"), ("frames_received", "frames_rx"),
+                 ("frames_used", "frames_used"), ("frames_pending", "frames_pending"),
+                 ("rx_bad_crc", "bad_crc"), ("rx_bad_length", "bad_len"), ("rx_unknown_id", "unknown_id"),
+                 ("rx_wrong_format", "wrong_format"), ("rx_error_frames", "err_frames"),
+                 ("rx_remote_frames", "rtr_frames"), ("rx_bad_counter", "bad_counter"),
+                 ("rx_duplicate", "duplicates"), ("rx_incomplete_frames", "incomplete_frames"))
+
+
+def test_frame_account(workdir):
+    print("the frame account of VERSOR_HEALTH: closes, or UNACCOUNTED")
+    good = _health(1013, 900, 3, rx_bad_crc=10, rx_bad_length=11, rx_unknown_id=12, rx_wrong_format=13,
+                   rx_error_frames=14, rx_remote_frames=15, rx_bad_counter=16, rx_duplicate=17,
+                   rx_incomplete_frames=2)
+    cases = (("closes", good, 0),
+             ("5 frames received that no class holds", _health(1000, 900, 3, rx_bad_crc=92), 5),
+             ("2 frames more in the classes than received", _health(10, 8, 0, rx_duplicate=3, rx_unknown_id=1), -2))
+    for n, (what, h, left) in enumerate(cases):
+        path = os.path.join(workdir, "account-%d.lcmlog" % n)
+        log = V.lcm.EventLog(path, "w", overwrite=True)
+        log.write_event(1000, V.CH_TRUTH, _truth(0, 0, (1, 0, 0, 0)).encode())
+        log.write_event(2000, V.CH_ATTITUDE, _att(0, 0, (1, 0, 0, 0)).encode())
+        log.write_event(3000, V.CH_HEALTH, _health(1, 1, 0).encode())   # an earlier one that closes
+        log.write_event(4000, V.CH_HEALTH, h.encode())
+        log.close()
+        r = tool("versor-monitor", "--log", path)
+        lines = frames_lines(r.stdout)
+        want = want_frames_line(h)
+        check("%s: monitor's frames line %s" % (what, "closes" if not left else "ends in UNACCOUNTED %d" % left),
+              r.returncode == 0 and lines == [want]
+              and (want.endswith("  UNACCOUNTED %d" % left) if left else "UNACCOUNTED" not in r.stdout),
+              "rc %d: %s, want %s" % (r.returncode, lines, want))
+        # sim-summary --check on a run directory with this log and a node exit report of the same counters
+        simdir = os.path.join(workdir, "account-%d-sim" % n)
+        os.makedirs(simdir, exist_ok=True)
+        os.replace(path, os.path.join(simdir, "run.lcmlog"))
+        with open(os.path.join(simdir, "node.out"), "w") as f:
+            for field, key in NODE_OUT_KEYS:
+                f.write("node.%s=%d\n" % (key, getattr(h, field)))
+            f.write("node.frames_rejected=%d\n" % (h.frames_received - h.frames_used - h.frames_pending - left))
+        r = tool("sim-summary", "--dir", simdir, "--check")
+        line = [x for x in r.stdout.splitlines() if "frame account closes" in x]
+        check("%s: sim-summary --check's frame account check %s" % (
+              what, "passes" if not left else "fails, saying UNACCOUNTED %d" % left),
+              len(line) == 1 and line[0].startswith("  FAIL " if left else "  ok   ")
+              and ("UNACCOUNTED %d" % left in line[0]) == bool(left) and "!=" not in line[0],
+              "%s" % (line or r.stdout[-400:]))
+    # the node's exit report differs in one class from a health message that closes
+    simdir = os.path.join(workdir, "account-0-sim")
+    node_out = os.path.join(simdir, "node.out")
+    text = open(node_out).read().replace("node.bad_crc=10", "node.bad_crc=11")
+    with open(node_out, "w") as f:
+        f.write(text)
+    r = tool("sim-summary", "--dir", simdir, "--check")
+    line = [x for x in r.stdout.splitlines() if "frame account closes" in x]
+    check("an account that closes but differs from the node's exit report (bad_crc 10 vs 11): sim-summary fails",
+          len(line) == 1 and line[0].startswith("  FAIL ") and "rx_bad_crc 10 != node.bad_crc 11" in line[0],
+          "%s" % (line or r.stdout[-400:]))
 
 
 def write_pairs_log(path, n):
@@ -696,6 +793,7 @@ def main():
     test_replay(os.path.abspath(args.log), args.lcm_logplayer)
     test_failures(args.workdir)
     test_hostile(args.workdir)
+    test_frame_account(args.workdir)
     test_cut_short(args.workdir)
     test_lcm_spy(tel, args.workdir)
     print("%d passed, %d failed" % (passed, failed))
