@@ -50,6 +50,17 @@ static void die(const char *fmt, const char *a)
     exit(2);
 }
 
+/* A 64-bit total of one of the library's 32-bit counters, which wrap after
+ * 2^32: widen() adds what the counter grew since the last look (mod 2^32). */
+typedef struct { uint64_t total; uint32_t last; } wide32;
+
+static int64_t widen(wide32 *w, uint32_t now)
+{
+    w->total += (uint32_t)(now - w->last);
+    w->last = now;
+    return (int64_t)w->total;
+}
+
 typedef struct {
     uint64_t socket_frames;     /* frames read from the socket */
     uint64_t kernel_drops;      /* SO_RXQ_OVFL: the socket's cumulative drop count */
@@ -59,6 +70,10 @@ typedef struct {
     uint64_t att_pub_fail, imu_pub_fail, health_pub;
     uint64_t recv_calls, read_errors;
     uint64_t first_in_ns, last_out_ns; /* monotonic: first frame read, last record out */
+    struct {                    /* 64-bit totals of the library counters published */
+        wide32 used, crc, len, unknown, format, err, rtr, counter, dup, inc_frames, inc_samples,
+               jumps, backwards, ok, dup_samples, invalid, lost, bridged, invalid_periods;
+    } w;
 } node_stats;
 
 static uint64_t mono_ns(void)
@@ -68,31 +83,35 @@ static uint64_t mono_ns(void)
     return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
-static void fill_health(const vsr_node *node, const node_stats *st, vsr_tel_health_rec *r)
+/* The VERSOR_HEALTH record. Called after every batch of frames (at most BATCH,
+ * each adding a few counts at most), so no library counter can wrap unseen: the
+ * totals, as frames_received (64-bit), keep the frame account closed past 2^32. */
+static void fill_health(const vsr_node *node, node_stats *st, vsr_tel_health_rec *r)
 {
     const vsr_node_health *h = vsr_node_get_health(node);
+    const vsr_can_asm_stats *c = &h->can;
     memset(r, 0, sizeof *r);
-    r->frames_received = (int64_t)st->socket_frames;   /* each one pushed: == can.frames_rx */
-    r->frames_used = h->can.frames_used;
-    r->frames_pending = h->can.frames_pending;
-    r->rx_bad_crc = h->can.bad_crc;
-    r->rx_bad_length = h->can.bad_len;
-    r->rx_unknown_id = h->can.unknown_id;
-    r->rx_wrong_format = h->can.wrong_format;
-    r->rx_error_frames = h->can.err_frames;
-    r->rx_remote_frames = h->can.rtr_frames;
-    r->rx_bad_counter = h->can.bad_counter;
-    r->rx_duplicate = h->can.duplicates;
-    r->rx_incomplete_frames = h->can.incomplete_frames;
-    r->rx_incomplete = h->can.incomplete_samples;
-    r->rx_counter_jump = h->can.counter_jumps;
-    r->rx_time_backwards = h->time_backwards;
-    r->samples_ok = h->samples_ok;
-    r->samples_duplicate = h->dup_samples;
-    r->samples_invalid = h->samples_invalid;
-    r->samples_lost = h->samples_lost;
-    r->gaps_bridged = h->gaps_bridged;
-    r->invalid_periods = h->invalid_periods;
+    r->frames_received = (int64_t)st->socket_frames;   /* each one pushed: can.frames_rx, widened */
+    r->frames_used = widen(&st->w.used, c->frames_used);
+    r->frames_pending = c->frames_pending;              /* a gauge */
+    r->rx_bad_crc = widen(&st->w.crc, c->bad_crc);
+    r->rx_bad_length = widen(&st->w.len, c->bad_len);
+    r->rx_unknown_id = widen(&st->w.unknown, c->unknown_id);
+    r->rx_wrong_format = widen(&st->w.format, c->wrong_format);
+    r->rx_error_frames = widen(&st->w.err, c->err_frames);
+    r->rx_remote_frames = widen(&st->w.rtr, c->rtr_frames);
+    r->rx_bad_counter = widen(&st->w.counter, c->bad_counter);
+    r->rx_duplicate = widen(&st->w.dup, c->duplicates);
+    r->rx_incomplete_frames = widen(&st->w.inc_frames, c->incomplete_frames);
+    r->rx_incomplete = widen(&st->w.inc_samples, c->incomplete_samples);
+    r->rx_counter_jump = widen(&st->w.jumps, c->counter_jumps);
+    r->rx_time_backwards = widen(&st->w.backwards, h->time_backwards);
+    r->samples_ok = widen(&st->w.ok, h->samples_ok);
+    r->samples_duplicate = widen(&st->w.dup_samples, h->dup_samples);
+    r->samples_invalid = widen(&st->w.invalid, h->samples_invalid);
+    r->samples_lost = widen(&st->w.lost, h->samples_lost);
+    r->gaps_bridged = widen(&st->w.bridged, h->gaps_bridged);
+    r->invalid_periods = widen(&st->w.invalid_periods, h->invalid_periods);
     r->kernel_drops = (int64_t)st->kernel_drops;
     r->worst_latency_us = (int64_t)st->lat_worst_us;
     r->mean_latency_us = st->lat_n ? (int64_t)(st->lat_sum_us / st->lat_n) : 0;
@@ -208,6 +227,8 @@ static void handle_batch(node_ctx *x)
         for (size_t j = 0; j < k; j++) output_record(x);
         while (vsr_node_outputs_ready(x->node)) output_record(x);
     }
+    vsr_tel_health_rec r;
+    fill_health(x->node, st, &r);   /* widens the library counters, see fill_health */
 }
 
 static int parse_q(const char *s, vsr_quat *q)
