@@ -2,7 +2,8 @@
 #
 #   make test-hostile    versor-sim's valid stream + versor-hostile's flood on one
 #                        vcan0 (host_sim/vcan-run), both encodings; the node's
-#                        counters against what was injected, exactly
+#                        counters against what was injected, exactly,
+#                        and the frame account of its last VERSOR_HEALTH on LCM
 #                        (host_sim/tests/hostile_check.py; table in build/hostile/summary.md)
 #   make test-valgrind   valgrind memcheck: the node logic in-process (the soak,
 #                        2e4 samples, both encodings) and versor-node on vcan0
@@ -15,7 +16,7 @@ $(HOSTILE_BIN): host_sim/tests/hostile.c $(CANIO_OBJ) $(HOST_BUILD)/obj/rng.o $(
 	$(HOST_CC) $(HOST_CFLAGS) -o $@ host_sim/tests/hostile.c $(CANIO_OBJ) $(HOST_BUILD)/obj/rng.o $(LIB) -lm
 
 .PHONY: test-hostile test-valgrind
-test-hostile: $(SIM_BIN) $(NODE_BIN) $(HOSTILE_BIN) $$(VENV_STAMP)
+test-hostile: $(SIM_BIN) $(NODE_BIN) $(HOSTILE_BIN) $$(RECORD_BIN) tools $$(VENV_STAMP)
 	host_sim/vcan-run -- host_sim/tests/hostile.sh $(HOSTILE_DIR)
 	$(PY) host_sim/tests/hostile_check.py $(HOSTILE_DIR)
 

@@ -112,6 +112,41 @@ def frames_line(h):
                ", ".join("%s %d" % (k, getattr(h, f)) for k, f in FRAME_REJECTS),
                "  UNACCOUNTED %d" % left if left else ""))
 
+
+def _report_int(report, key):
+    """An integer line of a key=value exit report; None when missing or not a number."""
+    try:
+        return int(float(report[key]))
+    except (KeyError, ValueError):
+        return None
+
+
+# node_health_t frame fields and the node's exit report lines they must equal.
+ACCOUNT_KEYS = (("frames_received", "node.socket_frames"), ("frames_received", "node.frames_rx"),
+                ("frames_used", "node.frames_used"), ("frames_pending", "node.frames_pending"),
+                ("rx_bad_crc", "node.bad_crc"), ("rx_bad_length", "node.bad_len"),
+                ("rx_unknown_id", "node.unknown_id"), ("rx_wrong_format", "node.wrong_format"),
+                ("rx_error_frames", "node.err_frames"), ("rx_remote_frames", "node.rtr_frames"),
+                ("rx_bad_counter", "node.bad_counter"), ("rx_duplicate", "node.duplicates"),
+                ("rx_incomplete_frames", "node.incomplete_frames"))
+
+
+def health_account(h, node):
+    """(ok, line) of the check: the frame account of the VERSOR_HEALTH message h closes and
+    every field of it equals the node's exit report (node.*; a missing line differs)."""
+    rejected, left = frame_account(h)
+    pairs = [(f, getattr(h, f), k) for f, k in ACCOUNT_KEYS] + [("rejected", rejected, "node.frames_rejected")]
+    diff = ["%s %d != %s %s" % (f, v, k, node.get(k, "missing")) for f, v, k in pairs if v != _report_int(node, k)]
+    what = ("the last VERSOR_HEALTH's frame account closes and matches the node's exit report: "
+            "received %d = used %d + pending %d + rejected %d"
+            % (h.frames_received, h.frames_used, h.frames_pending, rejected))
+    if left:
+        what += " (UNACCOUNTED %d)" % left
+    if diff:
+        what += " (%s)" % ", ".join(diff)
+    return left == 0 and not diff, what
+
+
 LOG_SYNC = b"\xed\xa1\xda\x01"
 
 

@@ -4,11 +4,16 @@ final counters against what versor-hostile injected, class by class, exactly;
 the valid stream intact (every frame used, every sample integrated, the same
 final attitude as the library's node run offline on the simulator's own
 frames); every published attitude finite and unit; the node alive until the
-signal and exit status 0 after it. Prints the comparison table (also written
-to OUTDIR/summary.md) and exits non-zero on any failure."""
+signal and exit status 0 after it; the node's last VERSOR_HEALTH (recorded in
+OUTDIR/<bus>.lcmlog) closes its frame account and equals its exit report.
+Prints the comparison table (also written to OUTDIR/summary.md) and exits
+non-zero on any failure."""
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+import versor_lcm as vl  # noqa: E402  (the LCM types and the frame account)
 
 out = sys.argv[1]
 failures = []
@@ -133,6 +138,22 @@ for bus in ("classic", "fd"):
     st = n.get("node.status")
     check(bus, "final status valid (degraded only after a lost sample)",
           st == "valid" or (st == "degraded" and lost > 0), f"({st}, {lost} samples lost)")
+    # the frame account on LCM: the last VERSOR_HEALTH the node published
+    rep = vl.LogReport()
+    health = []
+    try:
+        health = [m for _, ch, m in vl.read_log(os.path.join(out, bus + ".lcmlog"), rep)
+                  if ch == vl.CH_HEALTH and m is not None]
+    except Exception as e:   # a missing or unreadable log is a failure, not a traceback
+        check(bus, "the LCM recording is readable", False, f"({e})")
+    check(bus, "the LCM recording is whole", rep.problem() is None, f"({rep.problem()})")
+    account = "-"
+    if health:
+        ok, what = vl.health_account(health[-1], n)
+        check(bus, what, ok)
+        account = "closes" if ok else "**does not close**"
+    else:
+        check(bus, "VERSOR_HEALTH was recorded", False)
     rows.append(
         f"| {bus} | {h.get('hostile.frames_sent')} in {h.get('hostile.bursts')} bursts of {h.get('hostile.burst_size')}"
         f" | {h.get('hostile.unknown_id')} / {n.get('node.unknown_id')}"
@@ -146,11 +167,13 @@ for bus in ("classic", "fd"):
         f" ({n.get('node.duplicates')} dup + "
         + (f"{n.get('node.incomplete_frames')} incomplete" if bus == "classic" else
            f"{n.get('node.dup_samples')} dup samples + {n.get('node.time_backwards')} backwards")
-        + f") | {s.get('sim.samples')} / {n.get('node.samples_ok')} | {d:.2g} rad | {n.get('node.status')}, rc {n.get('node.rc')} |")
+        + f") | {s.get('sim.samples')} / {n.get('node.samples_ok')} | {d:.2g} rad | {n.get('node.status')}, rc {n.get('node.rc')}"
+        f" | {account} |")
 
 table = ["| bus | hostile frames | unknown id | bad length | bad CRC | wrong format | error frames | remote | "
-         "CAN FD at classic | replays (dup + stale) | stream samples / ok | final q vs offline node | end |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"] + rows
+         "CAN FD at classic | replays (dup + stale) | stream samples / ok | final q vs offline node | end | "
+         "LCM frame account |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"] + rows
 text = "Injected / counted by the node:\n\n" + "\n".join(table) + "\n"
 with open(os.path.join(out, "summary.md"), "w") as f:
     f.write(text)
