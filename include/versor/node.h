@@ -28,7 +28,8 @@ typedef enum {
     VSR_NODE_VALID    = 0,   /* healthy input, attitude propagated */
     VSR_NODE_DEGRADED = 1,   /* propagated, but a gap was bridged, a value clipped or a
                                 sensor-invalid sample skipped within the last healthy_n samples */
-    VSR_NODE_INVALID  = 2    /* start-up, long gap, stale input, resync or numeric fault
+    VSR_NODE_INVALID  = 2    /* start-up, long gap, stale input, resync, a step the
+                                integrator refused (att_rejected) or a numeric fault
                                 within the last healthy_n samples: do not trust */
 } vsr_node_status;
 
