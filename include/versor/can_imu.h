@@ -249,7 +249,10 @@ vsr_can_asm_config vsr_can_asm_config_default(vsr_imu_kind kind);
 
 /* Frame counters. Every pushed frame ends in exactly one of: frames_used,
  * one reject class, incomplete_frames, or (for now) frames_pending, so
- *   frames_rx == frames_used + vsr_can_asm_rejected(s) + frames_pending. */
+ *   frames_rx == frames_used + vsr_can_asm_rejected(s) + frames_pending.
+ * They are u32 totals and wrap at 2^32 (49.7 days of frames at 1 kHz,
+ * 16.6 days of classic samples' three frames), the identity then holding
+ * mod 2^32: widen them by differences if a longer total matters. */
 typedef struct {
     uint32_t frames_rx;          /* every frame pushed */
     uint32_t frames_used;        /* frames of samples that were completed and emitted,

@@ -84,7 +84,9 @@ typedef struct {
 } vsr_node_output;
 
 /* Health counters (LCM node_health_t). Frame-level classes are in can; the
- * sample-level ones here. Accounting, at any time:
+ * sample-level ones here. All are u32 totals that wrap at 2^32 (can_imu.h),
+ * except samples_lost, which stops at 0xFFFFFFFF (one seq jump may add
+ * almost 2^32). Accounting, at any time:
  *   can.frames_rx  == can.frames_used + vsr_can_asm_rejected(&can) + can.frames_pending
  *   can.samples_ok == samples_in (+ samples still in the assembler queue, normally 0)
  *   samples_in     == samples_ok + dup_samples + time_backwards + samples_invalid
