@@ -69,6 +69,8 @@ help:
 	@echo "make fuzz           libFuzzer harnesses (FUZZ_SECONDS=20 each; fuzz-<name> one of $(FUZZ_NAMES);"
 	@echo "                    FUZZ_STRICT=1 stops on known findings too; fuzz-seeds writes the seed corpus fuzz/corpus)"
 	@echo "make soak           1e8 samples through the node logic (SOAK_N=)"
+	@echo "make mutate         mutation testing of src/*.c against the unit tests (build/mutate/report.md;"
+	@echo "                    MUTATE_FILES=, MUTATE_MAX= and MUTATE_SEED= to sample; not part of make test)"
 	@echo "make host / tools   the simulation binaries / the LCM tools and types (lcmgen: the types only;"
 	@echo "                    tools-test-log: rerecord the tools' test log; lcm-spy-jar: the types for lcm-spy)"
 	@echo "make bench-flags    the compiler-flag table of make bench alone"
