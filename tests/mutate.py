@@ -18,6 +18,7 @@ are never modified. Survivors listed in tests/mutate_equivalent.txt (triaged
 as unable to change behaviour) are reported apart from the open ones.
 
   python3 tests/mutate.py [FILE...] [--max N] [--seed S] [--jobs J] [--list]
+                          [--survivors-of build/mutate/results.tsv]
 
 writes build/mutate/report.md (every survivor) and build/mutate/results.tsv
 (every mutant). Deterministic for a given seed and file list.
@@ -331,6 +332,19 @@ def dedupe(mutants):
     return out
 
 
+def survivors_of(tsv):
+    """(file, line, mutated line) of the mutants that survived in an earlier
+    results.tsv (of the same sources)."""
+    keys = set()
+    with open(tsv) as f:
+        next(f)
+        for row in f:
+            file, line, _, outcome, _, _, mutated = row.rstrip("\n").split("\t")
+            if outcome == "survived":
+                keys.add((file, int(line), mutated))
+    return keys
+
+
 def select(mutants, max_n, seed):
     """All mutants, or max_n drawn with the seed (kept in file order)."""
     if max_n is None or max_n >= len(mutants):
@@ -551,6 +565,7 @@ def parse_args():
     p.add_argument("--seed", type=int, default=1, help="seed of the --max draw (default 1)")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="mutants built and run at once")
     p.add_argument("--timeout", type=float, default=None, help="seconds per run (default: 20 x the unmutated run, >= 5)")
+    p.add_argument("--survivors-of", metavar="TSV", help="only the mutants that survived in this earlier results.tsv")
     p.add_argument("--list", action="store_true", help="list the mutants and stop")
     p.add_argument("--build", default="build", help="the build directory (default build)")
     p.add_argument("--cc", default=None, help="compiler (default: the Makefile's HOST_CC)")
@@ -597,6 +612,9 @@ def run_all(builder, mutants, jobs, verbose):
 def main():
     args = parse_args()
     everything = [m for p in source_files(args.files) for m in mutants_of_file(p)]
+    if args.survivors_of:
+        keys = survivors_of(args.survivors_of)
+        everything = [m for m in everything if (m.file, m.line, m.mutated.strip()) in keys]
     mutants = select(everything, args.max, args.seed)
     if args.list:
         for m in mutants:
