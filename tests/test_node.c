@@ -430,6 +430,13 @@ static void low_rate_automatic_thresholds(void)
     se.rx_us += 100000u;
     send(&se, w, 20000u);
     VT_CHECK(h->gaps_bridged == 1 && h->gaps_long == 0 && LAST.status == VSR_NODE_DEGRADED && LAST.bridged == 4);
+    /* Five missing once the period is known (120 ms, beyond the 100 ms of the
+     * learning phase): still bridged, by the count. */
+    for (int k = 0; k < 20; k++) { send(&se, w, 20000u); se.rx_us += 19000u; }
+    for (int k = 0; k < 5; k++) (void)next_sample(&se, w, 20000u);
+    se.rx_us += 120000u;
+    send(&se, w, 20000u);
+    VT_CHECK(h->gaps_bridged == 2 && h->gaps_long == 0 && LAST.bridged == 5);
     (void)vsr_node_poll(&N, se.rx_us + 470000u);
     VT_CHECK(h->stale_events == 0);
     (void)vsr_node_poll(&N, se.rx_us + 490000u);
@@ -983,6 +990,597 @@ static void stall_property(void)
     vt_measure("stall_property_recounted", (double)recounted, "seqs");
 }
 
+/* ---- configuration, records and counters, corner by corner ------------- */
+/* (Each check below pins a behaviour that mutation testing, make mutate,
+ * found unchecked.) */
+
+/* Each configuration limit of node.h: the bound itself accepted, one past
+ * it refused. */
+static void config_limits(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.method = VSR_ATT_CONING3;
+    c.recon = VSR_ATT_RECON_TRAPEZOID;           /* the last value of each enum */
+    VT_CHECK(vsr_node_init(&N, &c));
+    c = vsr_node_config_default(VSR_IMU_RATE);
+    c.healthy_n = 1; c.resync_n = 1; c.bridge_max = 255;   /* the smallest counts, the largest bridge */
+    VT_CHECK(vsr_node_init(&N, &c));
+    c.bridge_max = 256;
+    VT_CHECK(!vsr_node_init(&N, &c));
+    c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1000; c.max_gap_us = 1000;      /* max_gap_us may equal the period */
+    VT_CHECK(vsr_node_init(&N, &c));
+    c.max_gap_us = 999;
+    VT_CHECK(!vsr_node_init(&N, &c));
+}
+
+/* An attitude set from outside (any length) is taken, and integration goes
+ * on from it (the integrator restarts there). */
+static void set_attitude_then_integrate(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 zero = v3(0.0f, 0.0f, 0.0f);
+    for (int k = 0; k < 5; k++) send(&se, zero, 1000u);
+    vsr_quat q = generic_q0();
+    VT_CHECK(vsr_node_set_attitude(&N, vsr_quat_scale(q, 0.5f)));   /* |q| = 1/2: normalised */
+    VT_LE(vsr_quat_angle_between(vsr_node_attitude(&N), q), 1e-7);
+    send(&se, zero, 1000u);
+    VT_LE(vsr_quat_angle_between(LAST.q_nb, q), 1e-6);           /* went on from q, not from before */
+}
+
+/* The records of the first sample, of a sensor-invalid one and of a resync
+ * carry no interval: dt_s 0, bridged 0, not integrated. */
+static bool no_interval(const vsr_node_output *o) { return o->dt_s == 0.0f && o->bridged == 0 && !o->integrated; }
+
+/* The first sample starts the timeline (an FD rate is 0: no interval yet);
+ * seqs skipped before the second sample are lost. Ordinary records say
+ * bridged 0. */
+static void first_sample_record(void)
+{
+    sensor se = start_1khz(VSR_IMU_DELTA, 1000000u, 10);
+    vsr_vec3 w = v3(0.5f, -0.25f, 1.0f);
+    send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(NREC == 1 && no_interval(&LAST));
+    VT_CHECK(LAST.rate_b.x == 0.0f && LAST.rate_b.y == 0.0f && LAST.rate_b.z == 0.0f);
+    for (int k = 0; k < 2; k++) (void)next_sample(&se, w, 1000u);
+    send(&se, w, 1000u);
+    VT_CHECK(h->samples_lost == 2 && LAST.bridged == 2 && LAST.integrated);   /* the books start at the first */
+    send(&se, w, 1000u);
+    VT_CHECK(LAST.bridged == 0 && LAST.dt_s > 0.0f);
+}
+
+/* FD: the node is vsr_att fed with the wire increments: vsr_att_add_dtheta_dt
+ * with the record's dt_s per sample (F9), plain vsr_att_add_dtheta repeated
+ * over a bridged gap (each missing increment taken equal to the new one),
+ * bit for bit. */
+static void fd_node_is_att(void)
+{
+    sensor se = start_1khz(VSR_IMU_DELTA, 1u << 20, 0);
+    vsr_att ref;
+    vsr_att_init(&ref, vsr_quat_identity(), VSR_ATT_CONING2);
+    vt_rng r = vt_rng_make(77);
+    int bad = 0, bridged = 0;
+    for (int k = 0; k < 300; k++) {
+        vsr_vec3 w = v3(0.8f + (float)(k % 7) * 0.01f, -0.3f, 1.2f);
+        uint32_t dt = 900u + (uint32_t)(vt_rng_u64(&r) % 201u);          /* jitter: 900..1100 us */
+        if (k > 0 && k % 50 == 0) (void)next_sample(&se, w, 1000u);     /* one missing */
+        send(&se, w, dt);
+        if (k == 0) continue;                                          /* the first is not integrated */
+        if (LAST.bridged) {
+            bridged++;
+            for (int i = 0; i <= LAST.bridged; i++) vsr_att_add_dtheta(&ref, LAST.sample.dtheta_b);
+        } else {
+            vsr_att_add_dtheta_dt(&ref, LAST.sample.dtheta_b, LAST.dt_s);
+        }
+        if (!same_q(vsr_att_get(&ref), LAST.q_nb)) bad++;
+    }
+    VT_CHECK(bad == 0 && bridged == 5);
+}
+
+/* Classic: a long gap restarts the integrator at the last good attitude
+ * (no interval is reconstructed from the samples before it); the record of
+ * the gap says dt_s 0. */
+static void classic_long_gap_restarts(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, exact_rate(-200, 100, 0), 1000u);
+    for (int k = 0; k < 50; k++) (void)next_sample(&se, exact_rate(0, 0, 0), 1000u);
+    vsr_vec3 w = exact_rate(3000, 0, 1500);                       /* a new rate after the gap */
+    send(&se, w, 1000u);
+    vsr_quat qg = LAST.q_nb;
+    uint64_t tg = LAST.sample_time_us;
+    VT_CHECK(vsr_node_get_health(&N)->gaps_long == 1 && LAST.dt_s == 0.0f && !LAST.integrated);
+    for (int k = 0; k < 10; k++) send(&se, w, 1000u);
+    VT_LE(rq_angle_between(truth_const(qg, w, (double)(LAST.sample_time_us - tg) * 1e-6), rq_of(LAST.q_nb)), 1e-6);
+}
+
+/* The interval sum: the float dt_s of the records add up to the wire's time
+ * (F8: the rounding of each microsecond interval is carried on). */
+static void dt_sum_is_wire_time(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    double sum = 0.0;
+    uint64_t t0 = 0;
+    for (int k = 0; k < 3000; k++) {
+        send(&se, exact_rate(1, 0, 0), 1000u);
+        if (k == 0) t0 = LAST.sample_time_us;
+        else sum += (double)LAST.dt_s;
+    }
+    double err = fabs(sum - (double)(LAST.sample_time_us - t0) * 1e-6);
+    VT_LE(err, 3e-10);
+    vt_measure("dt_sum_3s_err", err, "s");
+}
+
+/* An FD interval too long for 32 bits (2^33 us, 2.4 h) is still measured. */
+static void fd_huge_interval(void)
+{
+    sensor se = start_1khz(VSR_IMU_DELTA, 5000u, 0);
+    vsr_vec3 w = v3(0.1f, 0.0f, 0.0f);
+    for (int k = 0; k < 3; k++) send(&se, w, 1000u);
+    vsr_imu_sample s = next_sample(&se, w, 1000u);
+    s.time_us += 1ull << 33;
+    push_frames(&se, &s);
+    VT_CHECK(vsr_node_get_health(&N)->gaps_long == 1);
+    VT_NEAR(LAST.dt_s, 8589.934592 + 0.001, 8589.9 * 1e-6);
+}
+
+/* Classic 1 kHz stream of n samples at rate w from a fresh node (period
+ * unknown, the defaults). */
+static sensor learning_stream(vsr_imu_kind kind, vsr_vec3 w, int n)
+{
+    vsr_node_config c = vsr_node_config_default(kind);
+    reset(&c);
+    sensor se = sensor_make(kind, 0, 0);
+    for (int k = 0; k < n; k++) send(&se, w, 1000u);
+    return se;
+}
+
+/* While the period is still being learned, missing samples are counted by
+ * seq: up to bridge_max bridged, more a long gap, and so is any interval
+ * beyond 100 ms; a seq that stands still or goes back is no gap. FD rates
+ * are the increment over its own interval (a bridged one: over one of the
+ * samples it stands for); after a long gap, 0. */
+static void gaps_while_learning(void)
+{
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_vec3 w = exact_rate(0, 50, 0);
+    sensor se = learning_stream(VSR_IMU_RATE, w, 2);
+    for (int k = 0; k < 2; k++) (void)next_sample(&se, w, 1000u);
+    send(&se, w, 1000u);
+    VT_CHECK(h->period_us == 0 && h->gaps_bridged == 1 && LAST.bridged == 2 && h->samples_lost == 2);
+    for (int k = 0; k < 10; k++) (void)next_sample(&se, w, 1000u);
+    send(&se, w, 1000u);                                   /* 10 missing, 11 ms: long by the count */
+    VT_CHECK(h->gaps_long == 1 && h->samples_lost == 12 && !LAST.integrated && h->period_us == 0);
+
+    se = learning_stream(VSR_IMU_RATE, w, 2);
+    send(&se, w, 150000u);                                 /* next seq, 150 ms later: long by time */
+    VT_CHECK(h->gaps_long == 1 && h->samples_lost == 0);
+
+    int bad = 0;
+    for (int kind = 0; kind < 3; kind++) {                 /* seq: the same, 3 back, half the range on */
+        se = learning_stream(VSR_IMU_RATE, w, 3);
+        vsr_imu_sample s = next_sample(&se, w, 1000u);
+        s.seq = kind == 0 ? s.seq - 1u : kind == 1 ? s.seq - 4u : s.seq + 0x7FFFu;
+        push_frames(&se, &s);
+        if (!LAST.integrated || LAST.bridged != 0 || h->gaps_bridged != 0 || h->gaps_long != 0 || h->samples_lost != 0) bad++;
+    }
+    VT_CHECK(bad == 0);
+
+    se = learning_stream(VSR_IMU_DELTA, v3(1.0f, -2.0f, 0.5f), 2);
+    VT_NEAR(LAST.rate_b.y, -2.0, 1e-5);                    /* dtheta / dt_s */
+    for (int k = 0; k < 2; k++) (void)next_sample(&se, v3(1.0f, -2.0f, 0.5f), 1000u);
+    send(&se, v3(1.0f, -2.0f, 0.5f), 1000u);
+    VT_CHECK(LAST.bridged == 2 && h->period_us == 0);
+    VT_NEAR(LAST.rate_b.y, -2.0, 1e-5);                    /* dtheta / (dt_s / 3) */
+    for (int k = 0; k < 10; k++) (void)next_sample(&se, v3(1.0f, -2.0f, 0.5f), 1000u);
+    send(&se, v3(1.0f, -2.0f, 0.5f), 1000u);
+    VT_CHECK(h->gaps_long == 1 && LAST.rate_b.x == 0.0f && LAST.rate_b.y == 0.0f && LAST.rate_b.z == 0.0f);
+}
+
+/* Gaps by time once the period is known: the interval rounded to the
+ * nearest number of periods (1.6 periods: one missing; 1.4 and 0.4: none);
+ * bridge_max missing is still bridged; a configured max_gap_us is itself no
+ * long gap. */
+static void gaps_by_time(void)
+{
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_vec3 w = exact_rate(10, 0, 0);
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    send(&se, w, 1600u);
+    VT_CHECK(LAST.bridged == 1 && h->gaps_bridged == 1 && h->samples_lost == 0);
+    send(&se, w, 1400u);
+    VT_CHECK(LAST.bridged == 0 && h->gaps_bridged == 1);
+    send(&se, w, 400u);
+    VT_CHECK(LAST.bridged == 0 && h->gaps_bridged == 1 && LAST.integrated);
+    for (int k = 0; k < 5; k++) (void)next_sample(&se, w, 1000u);
+    send(&se, w, 1000u);                                   /* exactly bridge_max missing */
+    VT_CHECK(LAST.bridged == 5 && h->gaps_bridged == 2 && h->gaps_long == 0);
+
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1000; c.max_gap_us = 3000;
+    reset(&c);
+    se = sensor_make(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    send(&se, w, 3000u);                                   /* = max_gap_us: bridged */
+    VT_CHECK(h->gaps_long == 0 && LAST.bridged == 2);
+    send(&se, w, 3001u);                                   /* beyond: long */
+    VT_CHECK(h->gaps_long == 1);
+
+    /* FD, seq standing still over a 2^32 us jump: lost by time, round(d / period) - 1. */
+    se = start_1khz(VSR_IMU_DELTA, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, v3(0.1f, 0.0f, 0.0f), 1000u);
+    vsr_imu_sample s = next_sample(&se, v3(0.1f, 0.0f, 0.0f), 1000u);
+    s.seq = LAST.sample.seq;
+    s.time_us += (1ull << 32) + 250u - 1000u;
+    push_frames(&se, &s);
+    VT_CHECK(h->samples_lost == 4294967u && h->gaps_long == 1);   /* 4294967.546 periods: rounded up */
+    s = next_sample(&se, v3(0.1f, 0.0f, 0.0f), 1000u);
+    s.seq = LAST.sample.seq;
+    s.time_us = LAST.sample.time_us + (1ull << 32) + 100u;
+    push_frames(&se, &s);
+    VT_CHECK(h->samples_lost == 2u * 4294967u - 1u);                /* 4294967.396: rounded down */
+
+    /* FD, seq exactly half the u32 range on (time normal): not ahead, nothing lost. */
+    se = start_1khz(VSR_IMU_DELTA, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, v3(0.1f, 0.0f, 0.0f), 1000u);
+    s = next_sample(&se, v3(0.1f, 0.0f, 0.0f), 1000u);
+    s.seq = LAST.sample.seq + 0x80000000u;
+    push_frames(&se, &s);
+    VT_CHECK(h->samples_lost == 0 && h->gaps_bridged == 0 && h->gaps_long == 0 && LAST.integrated);
+
+    /* A period of 1 us is known too: gaps by time. */
+    c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1;
+    reset(&c);
+    se = sensor_make(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1u);
+    send(&se, w, 4u);
+    VT_CHECK(LAST.bridged == 3 && h->samples_lost == 0);
+}
+
+/* The period: learned from exactly the first 8 consecutive-seq intervals
+ * (a shorter ninth does not count); a configured one is never relearned. */
+static void period_learning(void)
+{
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_vec3 w = exact_rate(0, 0, 10);
+    sensor se = learning_stream(VSR_IMU_RATE, w, 8);
+    VT_CHECK(h->period_us == 0);                           /* 7 intervals */
+    send(&se, w, 1000u);
+    VT_CHECK(h->period_us == 1000u);                       /* the 8th */
+    send(&se, w, 900u);
+    VT_CHECK(h->period_us == 1000u);
+    se = start_1khz(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 20; k++) send(&se, w, 800u);
+    VT_CHECK(h->period_us == 1000u && h->gaps_long == 0);
+}
+
+/* A classic 1 kHz timeline (period configured), a bogus sample far ahead,
+ * then the real stream again with its samples spacing_us apart (seq ahead):
+ * the number of resyncs after n of them. */
+static uint32_t resync_with_spacing(uint32_t spacing_us, int n)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 3000000u, 10);
+    vsr_vec3 w = exact_rate(0, 0, 200);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    vsr_imu_sample j = next_sample(&se, w, 1000u);
+    j.time_us += 0x7FFF0000u;
+    push_frames(&se, &j);
+    for (int k = 0; k < n; k++) send(&se, w, spacing_us);
+    return vsr_node_get_health(&N)->resyncs;
+}
+
+/* A resync run: resync_n samples, each after the one before it and at most
+ * (bridge_max + 2) periods later; a sample out of line starts a new run, and
+ * so does any sample the timeline accepts. */
+static void resync_run_consistency(void)
+{
+    VT_CHECK(resync_with_spacing(7000u, 5) == 1);          /* (5 + 2) periods apart */
+    VT_CHECK(resync_with_spacing(7001u, 10) == 0);         /* one us more */
+
+    /* Times going back within the run: never consistent. */
+    sensor se = start_1khz(VSR_IMU_RATE, 3000000u, 10);
+    vsr_vec3 w = exact_rate(0, 0, 200);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    for (int k = 0; k < 10; k++) {
+        vsr_imu_sample b = next_sample(&se, w, 0u);
+        b.time_us = se.t_us - 2000u - 1000u * (uint64_t)k;
+        push_frames(&se, &b);
+    }
+    VT_CHECK(h->time_backwards == 10 && h->resyncs == 0);
+
+    /* Backwards samples between accepted ones (each consistent with the one
+     * before it): every accepted sample ends the run. */
+    for (int k = 0; k < 10; k++) {
+        send(&se, w, 1000u);
+        vsr_imu_sample b = next_sample(&se, w, 0u);
+        b.time_us -= 500u;
+        push_frames(&se, &b);
+    }
+    VT_CHECK(h->time_backwards == 20 && h->resyncs == 0);
+}
+
+/* A resync from a VALID timeline (the sensor restarted its clock, seq going
+ * on): INVALID again (an INVALID period counted), a record without an
+ * interval, and the integrator restarted: the new rate is integrated from
+ * the resync attitude alone. */
+static void resync_from_valid(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 10000000u, 0);
+    for (int k = 0; k < 30; k++) send(&se, exact_rate(0, 0, 0), 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(LAST.status == VSR_NODE_VALID && h->invalid_periods == 0);
+    se.t_us = 20000u;
+    vsr_vec3 w = exact_rate(3000, -1000, 0);
+    for (int k = 0; k < 5; k++) send(&se, w, 1000u);
+    VT_CHECK(h->resyncs == 1 && LAST.status == VSR_NODE_INVALID && h->invalid_periods == 1 && no_interval(&LAST));
+    vsr_quat qr = LAST.q_nb;
+    uint64_t tr = LAST.sample_time_us;
+    for (int k = 0; k < 10; k++) send(&se, w, 1000u);
+    VT_LE(rq_angle_between(truth_const(qr, w, (double)(LAST.sample_time_us - tr) * 1e-6), rq_of(LAST.q_nb)), 1e-6);
+}
+
+/* Classic: a resync after the u32 wrap keeps the unwrapped time (the new
+ * timeline's times are behind, on the same unwrapped clock). */
+static void resync_after_wrap(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1000;
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 0xFFFFFFFFull - 20500u, 100);
+    vsr_vec3 w = exact_rate(0, 100, 0);
+    for (int k = 0; k < 40; k++) send(&se, w, 1000u);
+    VT_CHECK(LAST.sample_time_us > 0xFFFFFFFFull);
+    vsr_imu_sample j = next_sample(&se, w, 1000u);
+    j.time_us += 0x7FFF0000u;                               /* a bogus jump ahead */
+    push_frames(&se, &j);
+    for (int k = 0; k < 5; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(h->resyncs == 1 && LAST.sample_time_us == se.t_us && LAST.sample_time_us > 0xFFFFFFFFull);
+}
+
+/* Classic time exactly half the u32 range ahead is not after. */
+static void classic_half_range(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(0, 100, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    send(&se, w, 0x80000000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(h->time_backwards == 1 && h->gaps_long == 0 && NREC == 30);
+}
+
+/* stale_us exactly: not stale yet; one us more: stale. Old samples likewise
+ * join a resync run only after more than stale_us of quiet. */
+static void stale_boundaries(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(0, 100, 0);
+    vsr_imu_sample old[5];
+    for (int k = 0; k < 30; k++) { vsr_imu_sample s = send(&se, w, 1000u); if (k < 5) old[k] = s; }
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    uint64_t rx = LAST.rx_time_us;
+    (void)vsr_node_poll(&N, rx + 50000u);
+    VT_CHECK(h->stale_events == 0);
+    (void)vsr_node_poll(&N, rx + 50001u);
+    VT_CHECK(h->stale_events == 1);
+
+    se = start_1khz(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    rx = LAST.rx_time_us;
+    for (int k = 0; k < 5; k++) {                          /* five old samples, all at rx + stale_us */
+        vsr_can_frame f[4];
+        size_t n = vsr_can_encode_classic(&se.ids, &old[k], f);
+        for (size_t i = 0; i < n; i++) (void)vsr_node_push_frame(&N, &f[i], rx + 50000u);
+    }
+    drain_out();
+    VT_CHECK(h->resyncs == 0 && h->time_backwards == 5);
+}
+
+/* A classic sample whose MAG frame overtakes its ACCEL frame, so that the
+ * reading is part of the sample when it is complete. */
+static void push_mag_first(sensor *se, const vsr_imu_sample *s)
+{
+    vsr_can_frame f[4];
+    VT_CHECK(vsr_can_encode_classic(&se->ids, s, f) == 4);
+    static const int order[4] = {0, 1, 3, 2};
+    for (int i = 0; i < 4; i++) (void)vsr_node_push_frame(&N, &f[order[i]], se->rx_us += 50u);
+    se->rx_us += 800u;
+    drain_out();
+}
+
+/* The magnetometer (docs/lcm.md has_mag): a valid reading in a sample is
+ * latched with its wire seq into that record and every later one, an invalid
+ * one is ignored; a MAG frame after its sample left (the usual order: the
+ * sample is complete at ACCEL) is latched when it arrives, into the next
+ * records, and one with its valid bit clear makes has_mag 0. */
+static void mag_latched(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(1, 2, 3);
+    send(&se, w, 1000u);
+    VT_CHECK(!LAST.has_mag);                                /* no reading yet */
+    vsr_imu_sample s = next_sample(&se, w, 1000u);
+    s.has_mag = true;
+    s.mag_b = v3(20.0f, -5.0f, 40.0f);
+    push_mag_first(&se, &s);
+    VT_CHECK(LAST.seq == s.seq && LAST.has_mag && LAST.mag_seq == s.seq);
+    VT_NEAR(LAST.mag_b.x, 20.0, 1e-4);
+    send(&se, w, 1000u);
+    VT_CHECK(LAST.has_mag && LAST.mag_seq == s.seq);        /* kept */
+    vsr_imu_sample bad = next_sample(&se, w, 1000u);
+    bad.has_mag = true;
+    bad.mag_b = v3(1.0f, 1.0f, 1.0f);
+    bad.valid = VSR_IMU_VALID_GYRO | VSR_IMU_VALID_ACCEL;
+    push_mag_first(&se, &bad);
+    VT_CHECK(LAST.seq == bad.seq && LAST.has_mag && LAST.mag_seq == s.seq);   /* ignored */
+    VT_NEAR(LAST.mag_b.x, 20.0, 1e-4);
+
+    vsr_imu_sample late = next_sample(&se, w, 1000u);       /* frames in identifier order */
+    late.has_mag = true;
+    late.mag_b = v3(-7.0f, 8.0f, 9.0f);
+    push_frames(&se, &late);
+    VT_CHECK(LAST.seq == late.seq && LAST.mag_seq == s.seq);   /* its record is out before its MAG */
+    send(&se, w, 1000u);
+    VT_CHECK(LAST.has_mag && LAST.mag_seq == late.seq && vsr_node_get_health(&N)->can.mag_late == 1);
+    VT_NEAR(LAST.mag_b.x, -7.0, 1e-4);
+    vsr_imu_sample late_bad = next_sample(&se, w, 1000u);
+    late_bad.has_mag = true;
+    late_bad.valid = VSR_IMU_VALID_GYRO | VSR_IMU_VALID_ACCEL;
+    push_frames(&se, &late_bad);
+    send(&se, w, 1000u);
+    VT_CHECK(!LAST.has_mag && vsr_node_get_health(&N)->can.mag_late == 2);
+}
+
+/* A sensor-invalid sample (fault flag) between two good ones, half a period
+ * after the first: its record has no interval, the next good sample bridges
+ * nothing, and the status is DEGRADED for healthy_n samples (the invalid
+ * one is not healthy). An invalid sample with the newest time but a new seq
+ * is time going backwards, not a repeat. A stream of invalid samples alone
+ * is live input. */
+static void invalid_sample_effects(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(5, 5, 5);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_imu_sample f = next_sample(&se, w, 500u);
+    f.flags = VSR_IMU_F_FAULT;
+    push_frames(&se, &f);
+    VT_CHECK(h->samples_invalid == 1 && no_interval(&LAST) && LAST.status == VSR_NODE_DEGRADED);
+    int bad = 0;
+    for (int k = 0; k < 19; k++) { send(&se, w, k == 0 ? 500u : 1000u); if (LAST.status != VSR_NODE_DEGRADED || LAST.bridged) bad++; }
+    send(&se, w, 1000u);
+    VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID && h->gaps_bridged == 0);
+
+    vsr_imu_sample g = next_sample(&se, w, 1000u);
+    g.flags = VSR_IMU_F_FAULT;
+    push_frames(&se, &g);
+    vsr_imu_sample g2 = next_sample(&se, w, 0u);            /* same time, next seq */
+    g2.flags = VSR_IMU_F_FAULT;
+    push_frames(&se, &g2);
+    VT_CHECK(h->samples_invalid == 2 && h->time_backwards == 1 && h->dup_samples == 0);
+
+    for (int k = 0; k < 100; k++) {                         /* 100 ms of invalid samples only */
+        vsr_imu_sample x = next_sample(&se, w, 1000u);
+        x.flags = VSR_IMU_F_FAULT;
+        push_frames(&se, &x);
+    }
+    VT_CHECK(h->samples_invalid == 102 && h->stale_events == 0);
+}
+
+/* The first sample taken may not be after the invalid ones before it: one
+ * older than them is rejected (no timeline yet to integrate on). */
+static void first_good_behind_invalid(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 10000u, 5);
+    vsr_vec3 w = exact_rate(5, 0, 0);
+    vsr_imu_sample f = next_sample(&se, w, 1000u);
+    f.flags = VSR_IMU_F_FAULT;
+    push_frames(&se, &f);
+    vsr_imu_sample s = next_sample(&se, w, 0u);
+    s.time_us -= 5000u;
+    push_frames(&se, &s);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(NREC == 1 && h->time_backwards == 1 && h->samples_ok == 0);
+}
+
+/* A step the integrator refuses (|dtheta| = 3.5 rad > pi): counted once per
+ * sample, the attitude untouched, INVALID for healthy_n healthy samples. */
+static void att_rejected_counted(void)
+{
+    sensor se = start_1khz(VSR_IMU_DELTA, 0, 0);
+    vsr_vec3 w = v3(0.3f, 0.0f, 0.0f);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_quat q = LAST.q_nb;
+    vsr_vec3 huge = v3(2000.0f, 2000.0f, 2000.0f);          /* rad/s: 2 rad per axis in 1 ms */
+    send(&se, huge, 1000u);
+    VT_CHECK(h->att_rejected == 1 && LAST.status == VSR_NODE_INVALID && h->invalid_periods == 1);
+    VT_CHECK(same_q(q, LAST.q_nb));
+    send(&se, huge, 1000u);
+    VT_CHECK(h->att_rejected == 2);
+    int bad = 0;
+    for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_INVALID) bad++; }
+    send(&se, w, 1000u);
+    VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
+}
+
+/* A clipped gyro: DEGRADED for healthy_n samples after it. */
+static void clipped_degrades(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(10, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    send(&se, v3(40.0f, 0.0f, 0.0f), 1000u);
+    VT_CHECK(LAST.status == VSR_NODE_DEGRADED && vsr_node_get_health(&N)->samples_clipped == 1);
+    int bad = 0;
+    for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_DEGRADED) bad++; }
+    send(&se, w, 1000u);
+    VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
+}
+
+/* A non-finite or non-unit attitude out of the integrator (not expected:
+ * made here by hand) is counted, replaced by the last good one, and the
+ * integrator restarts there: INVALID, once. */
+static void numeric_fault_restarts(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(100, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_quat good = LAST.q_nb;
+    N.att.q_hi = vsr_quat_scale(N.att.q_hi, 1.1f);          /* white box: |q|^2 = 1.21 */
+    N.att.since_renorm = 0;
+    send(&se, w, 1000u);
+    VT_CHECK(h->numeric_faults == 1 && LAST.status == VSR_NODE_INVALID && h->invalid_periods == 1);
+    VT_CHECK(same_q(good, LAST.q_nb));
+    send(&se, w, 1000u);
+    VT_CHECK(h->numeric_faults == 1 && LAST.status == VSR_NODE_INVALID);
+    VT_LE(vsr_quat_angle_between(LAST.q_nb, good), 0.0012);
+    N.att.q_hi.x = NAN;
+    send(&se, w, 1000u);
+    VT_CHECK(h->numeric_faults == 2 && vsr_quat_is_finite(LAST.q_nb) && NONFINITE == 0);
+}
+
+/* vsr_node_push_frame and vsr_node_poll return the records they made, also
+ * the ones nobody popped; vsr_node_poll gives up a timed-out partial sample
+ * and releases the complete one it held back. */
+static void push_poll_return_records(void)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 0, 0);
+    size_t made = 0, frames = 0;
+    for (int k = 0; k < 10; k++) {
+        vsr_imu_sample s = next_sample(&se, exact_rate(1, 2, 3), 1000u);
+        vsr_can_frame f[4];
+        size_t n = vsr_can_encode_classic(&se.ids, &s, f);
+        for (size_t i = 0; i < n; i++) {
+            size_t m = vsr_node_push_frame(&N, &f[i], se.rx_us += 300u);
+            made += m;
+            if (m) frames++;
+        }
+    }
+    VT_CHECK(made == 10 && frames == 10 && vsr_node_get_health(&N)->output_overruns == 10u - VSR_NODE_QUEUE);
+    drain_out();
+
+    vsr_imu_sample a = next_sample(&se, exact_rate(1, 2, 3), 1000u), b = next_sample(&se, exact_rate(1, 2, 3), 1000u);
+    vsr_can_frame fa[4], fb[4];
+    vsr_can_encode_classic(&se.ids, &a, fa);
+    vsr_can_encode_classic(&se.ids, &b, fb);
+    made = vsr_node_push_frame(&N, &fa[0], se.rx_us += 100u);                 /* a: TIME only */
+    for (int i = 0; i < 3; i++) made += vsr_node_push_frame(&N, &fb[i], se.rx_us += 100u);
+    VT_CHECK(made == 0);                                                        /* b waits for a */
+    VT_CHECK(vsr_node_poll(&N, se.rx_us + 5000u) == 0);
+    VT_CHECK(vsr_node_poll(&N, se.rx_us + 10001u) == 1);                        /* a given up, b out */
+    drain_out();
+    VT_CHECK(LAST.seq == b.seq && vsr_node_get_health(&N)->can.incomplete_samples == 1);
+}
+
 /* ---- API corners --------------------------------------------------------- */
 
 static void api_corners(void)
@@ -1050,5 +1648,27 @@ void suite_node(void)
     sensor_restart();
     replay_flood_goes_stale();
     stall_property();
+    config_limits();
+    set_attitude_then_integrate();
+    first_sample_record();
+    fd_node_is_att();
+    classic_long_gap_restarts();
+    dt_sum_is_wire_time();
+    fd_huge_interval();
+    gaps_while_learning();
+    gaps_by_time();
+    period_learning();
+    resync_run_consistency();
+    resync_from_valid();
+    resync_after_wrap();
+    classic_half_range();
+    stale_boundaries();
+    mag_latched();
+    invalid_sample_effects();
+    first_good_behind_invalid();
+    att_rejected_counted();
+    clipped_degrades();
+    numeric_fault_restarts();
+    push_poll_return_records();
     api_corners();
 }
