@@ -390,7 +390,8 @@ class Builder:
     def prepare(self, jobs):
         """Builds suites.def (make's own rule), every test and library object,
         and the scratch directories."""
-        subprocess.run(["make", "-s", "--no-print-directory", f"{self.build}/tests/suites.def"], cwd=ROOT, check=True)
+        subprocess.run(["make", "-s", "--no-print-directory", f"BUILD={self.build}", f"{self.build}/tests/suites.def"],
+                       cwd=ROOT, check=True)
         for sub in ("lib", "tests"):
             (self.dir / sub).mkdir(parents=True, exist_ok=True)
         for src in self.lib_srcs:
