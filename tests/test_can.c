@@ -790,6 +790,433 @@ static void sample_reset_fields(void)
     }
 }
 
+/* ---- corners found unchecked by mutation testing (make mutate) -------- */
+
+/* The identifier limits: classic_base up to 0x7FC, fd_id up to 0x7FF (and it
+ * decodes there), fd_id just past the classic block. */
+static void ids_limits(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    ids.classic_base = 0x7FC;
+    VT_CHECK(vsr_can_ids_ok(&ids));
+    ids = vsr_can_ids_default();
+    ids.fd_id = ids.classic_base + 4u;
+    VT_CHECK(vsr_can_ids_ok(&ids));
+    ids.fd_id = 0x7FF;
+    VT_CHECK(vsr_can_ids_ok(&ids));
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    s.seq = 77;
+    vsr_can_frame f;
+    vsr_can_msg m;
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(f.id == 0x7FFu && vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK && m.fd.seq == 77u);
+}
+
+/* Identifiers other than the defaults, with a high byte: the CRCs cover both
+ * identifier bytes (against vsr_crc8h2f / vsr_crc16_ccitt over the bytes
+ * docs/can.md lists) and every message type decodes as itself. */
+static void other_ids(void)
+{
+    vsr_can_ids ids;
+    ids.classic_base = 0x5A4; ids.fd_id = 0x3C7;
+    vt_rng r = vt_rng_make(19);
+    vsr_imu_sample s = rate_sample(9, &r);
+    s.has_mag = true;
+    s.mag_b = v3(1.0f, 2.0f, 3.0f);
+    vsr_can_frame f[4];
+    VT_CHECK(vsr_can_encode_classic(&ids, &s, f) == 4);
+    int bad = 0;
+    for (int k = 0; k < 4; k++) {
+        uint8_t crcin[9] = {(uint8_t)(f[k].id & 0xFFu), (uint8_t)(f[k].id >> 8)};
+        for (int i = 0; i < 7; i++) crcin[2 + i] = f[k].data[i];
+        vsr_can_msg m;
+        if (f[k].data[7] != vsr_crc8h2f(crcin, 9)) bad++;
+        if (vsr_can_decode(&ids, &f[k], &m) != VSR_CAN_OK || m.type != (uint8_t)k) bad++;
+    }
+    vsr_imu_sample d = delta_sample(4, &r);
+    vsr_can_frame g;
+    vsr_can_encode_fd(&ids, &d, &g);
+    uint8_t crcin[48] = {0xC7, 0x03};
+    for (int i = 2; i < 48; i++) crcin[i] = g.data[i];
+    uint16_t crc = vsr_crc16_ccitt(crcin, 48);
+    VT_CHECK(bad == 0 && g.data[0] == (crc & 0xFF) && g.data[1] == (crc >> 8));
+}
+
+/* A decoded message sets the fields its type does not carry to zero (can_imu.h):
+ * TIME no vector, GYRO no time, FD nothing but type, counter, flags and fd. */
+static void decode_zeroes_other_fields(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vt_rng r = vt_rng_make(20);
+    vsr_imu_sample s = rate_sample(3, &r);
+    vsr_can_frame f[4], g;
+    vsr_can_encode_classic(&ids, &s, f);
+    vsr_can_msg m;
+    for (size_t i = 0; i < sizeof m; i++) ((unsigned char *)&m)[i] = 0xA5;
+    VT_CHECK(vsr_can_decode(&ids, &f[0], &m) == VSR_CAN_OK && m.type == VSR_CAN_MSG_TIME);
+    VT_CHECK(m.clip == 0 && !m.valid && m.raw[0] == 0 && m.raw[1] == 0 && m.raw[2] == 0);
+    VT_CHECK(m.v.x == 0.0f && m.v.y == 0.0f && m.v.z == 0.0f);
+    for (size_t i = 0; i < sizeof m; i++) ((unsigned char *)&m)[i] = 0xA5;
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.type == VSR_CAN_MSG_GYRO);
+    VT_CHECK(m.time_us == 0 && m.seq == 0 && m.flags == 0);
+    vsr_imu_sample d = delta_sample(5, &r);
+    vsr_can_encode_fd(&ids, &d, &g);
+    for (size_t i = 0; i < sizeof m; i++) ((unsigned char *)&m)[i] = 0xA5;
+    VT_CHECK(vsr_can_decode(&ids, &g, &m) == VSR_CAN_OK && m.type == VSR_CAN_MSG_FD);
+    VT_CHECK(m.clip == 0 && !m.valid && m.seq == 0 && m.time_us == 0);
+    VT_CHECK(m.raw[0] == 0 && m.raw[1] == 0 && m.raw[2] == 0 && m.v.x == 0.0f && m.v.y == 0.0f && m.v.z == 0.0f);
+}
+
+/* The encoders write every byte of the frame: beyond len, zeros (frames
+ * compare bytewise), whatever the buffer held. */
+static void encode_clears_frame(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vt_rng r = vt_rng_make(21);
+    vsr_imu_sample s = rate_sample(1, &r), d = delta_sample(1, &r);
+    vsr_can_frame f[4], g;
+    for (size_t i = 0; i < sizeof f; i++) ((unsigned char *)f)[i] = 0xAA;
+    for (size_t i = 0; i < sizeof g; i++) ((unsigned char *)&g)[i] = 0xAA;
+    size_t n = vsr_can_encode_classic(&ids, &s, f);
+    vsr_can_encode_fd(&ids, &d, &g);
+    int bad = 0;
+    for (size_t k = 0; k < n; k++) for (int i = 8; i < 64; i++) if (f[k].data[i] != 0) bad++;
+    for (int i = 48; i < 64; i++) if (g.data[i] != 0) bad++;
+    VT_CHECK(bad == 0);
+}
+
+/* Clip bits given in s->clip go out as given, each vector's in its own frame
+ * (gyro x, accel y, mag z here), also on an axis that is not saturated; a
+ * saturated z axis with the valid bit clear leaves it clear. */
+static void clip_bits_as_given(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_RATE);
+    s.clip = 0x001 | 0x010 | 0x100;
+    s.has_mag = true;
+    vsr_can_frame f[4];
+    vsr_can_msg m;
+    VT_CHECK(vsr_can_encode_classic(&ids, &s, f) == 4);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.clip == 1);
+    VT_CHECK(vsr_can_decode(&ids, &f[2], &m) == VSR_CAN_OK && m.clip == 2);
+    VT_CHECK(vsr_can_decode(&ids, &f[3], &m) == VSR_CAN_OK && m.clip == 4);
+    s = vsr_imu_sample_default(VSR_IMU_RATE);
+    s.gyro_b = v3(0.0f, 0.0f, 1000.0f);
+    s.valid = VSR_IMU_VALID_ACCEL;
+    vsr_can_encode_classic(&ids, &s, f);
+    VT_CHECK(vsr_can_decode(&ids, &f[1], &m) == VSR_CAN_OK && m.clip == 4 && !m.valid && m.raw[2] == 32767);
+}
+
+/* int32 saturation at exactly +-2^31 LSB (the float a value rounds to
+ * there): +-2147483647 with the clip bit, each sign alone. */
+static void fd_exact_int32_limits(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    float lim = 2147483648.0f * VSR_CAN_DTHETA_LSB;
+    VT_CHECK(roundf(lim * (1.0f / VSR_CAN_DTHETA_LSB)) == 2147483648.0f);   /* the corner exists */
+    for (int sign = 0; sign < 2; sign++) {
+        vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_DELTA);
+        s.dtheta_b = v3(sign ? -lim : lim, 0.0f, 0.0f);
+        vsr_can_frame f;
+        vsr_can_msg m;
+        vsr_can_encode_fd(&ids, &s, &f);
+        VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK && m.fd.clip == VSR_IMU_CLIP_GYRO);
+        VT_CHECK(f.data[16] == (sign ? 0x01 : 0xFF) && f.data[19] == (sign ? 0x80 : 0x7F));
+    }
+}
+
+/* FD validity: a vector whose valid bit is clear goes out invalid (no NaN
+ * needed), without touching the flags; none valid decodes as none. */
+static void fd_valid_bits(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    vsr_can_frame f;
+    vsr_can_msg m;
+    s.valid = VSR_IMU_VALID_GYRO;
+    s.flags = 0;
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK && m.fd.valid == VSR_IMU_VALID_GYRO && m.fd.flags == 0);
+    s.valid = 0;
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK && m.fd.valid == 0 && m.fd.flags == 0);
+}
+
+/* The default sample (can_imu.h): zero time, seq, counter, flags, clip and
+ * temperature; every validity bit; no mag or temperature. */
+static void sample_default_values(void)
+{
+    vsr_imu_sample d = vsr_imu_sample_default(VSR_IMU_RATE);
+    VT_CHECK(d.time_us == 0 && d.seq == 0 && d.counter == 0 && d.flags == 0 && d.clip == 0);
+    VT_CHECK(d.temp_c == 0.0f && d.valid == VSR_IMU_VALID_ALL && !d.has_mag && !d.has_temp);
+}
+
+/* The frames of a classic sample with the given seq and counter (time from
+ * the seq), into f; returns the number of frames. */
+static size_t frames_of(uint32_t seq, uint8_t counter, bool mag, vsr_can_frame f[4])
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_RATE);
+    s.seq = seq;
+    s.counter = counter;
+    s.time_us = 1000u * (uint64_t)seq;
+    s.gyro_b = v3(0.01f * (float)seq, 0.0f, 0.0f);
+    s.has_mag = mag;
+    s.mag_b = v3(1.0f, 2.0f, (float)seq);
+    return vsr_can_encode_classic(&ids, &s, f);
+}
+
+/* Pushes frames i0..i1-1 of a sample at host time t. */
+static void push_range(const vsr_can_frame *f, int i0, int i1, uint64_t t)
+{
+    for (int i = i0; i < i1; i++) (void)vsr_can_asm_push(&A, &f[i], t);
+}
+
+/* Pops every ready sample; returns how many, the first max seqs into seqs[]. */
+static int pop_seqs(uint32_t *seqs, int max)
+{
+    int n = 0;
+    vsr_imu_sample o;
+    while (vsr_can_asm_pop(&A, &o)) { if (n < max) seqs[n] = o.seq; n++; }
+    return n;
+}
+
+/* The configuration: max_hold 1 and timeout 10 ms by default; a timeout of
+ * 1 us is valid. */
+static void asm_config_values(void)
+{
+    vsr_can_asm_config c = vsr_can_asm_config_default(VSR_IMU_RATE);
+    VT_CHECK(c.max_hold == 1u && c.timeout_us == 10000u);
+    c.timeout_us = 1u;
+    VT_CHECK(vsr_can_asm_init(&A, &c));
+}
+
+/* Counter jumps: the same counter twice in a row skips all the others (14
+ * classic, 255 FD). */
+static void asm_counter_repeat_skips(void)
+{
+    vsr_can_frame f[4];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f, 0, (int)frames_of(1, 4, false, f), 100);
+    push_range(f, 0, (int)frames_of(2, 4, false, f), 200);   /* a new seq under the same counter */
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(st->samples_ok == 2 && st->counter_jumps == 1 && st->counter_skipped == 14);
+    vsr_can_asm_config c = vsr_can_asm_config_default(VSR_IMU_DELTA);
+    VT_CHECK(vsr_can_asm_init(&A, &c));
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample d = vsr_imu_sample_default(VSR_IMU_DELTA);
+    vsr_can_frame g;
+    for (uint32_t k = 0; k < 2; k++) {
+        d.seq = k; d.counter = 9;
+        vsr_can_encode_fd(&ids, &d, &g);
+        VT_CHECK(vsr_can_asm_push(&A, &g, 100u * k) == VSR_CAN_OK);
+    }
+    VT_CHECK(st->counter_jumps == 1 && st->counter_skipped == 255);
+}
+
+/* Two emitted samples are remembered: a repeat of the one before the last
+ * is still a duplicate. After a new sample took over a counter, a repeat of
+ * the new one is the duplicate (the old one is forgotten). */
+static void asm_recent_samples(void)
+{
+    vsr_can_frame f[4], g[4];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f, 0, (int)frames_of(1, 1, false, f), 100);
+    push_range(g, 0, (int)frames_of(2, 2, false, g), 200);
+    VT_CHECK(vsr_can_asm_push(&A, &f[0], 300) == VSR_CAN_E_DUPLICATE);
+    VT_CHECK(vsr_can_asm_push(&A, &g[1], 10200) == VSR_CAN_E_DUPLICATE);   /* timeout_us after it: still */
+    VT_CHECK(vsr_can_asm_push(&A, &g[1], 10201) == VSR_CAN_OK);            /* one us more: a new sample */
+
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f, 0, (int)frames_of(1, 7, false, f), 100);    /* remembered first */
+    push_range(g, 0, (int)frames_of(2, 7, false, g), 200);    /* new seq, same counter */
+    VT_CHECK(vsr_can_asm_push(&A, &g[0], 300) == VSR_CAN_E_DUPLICATE);
+    VT_CHECK(vsr_can_asm_stats_get(&A)->samples_ok == 2);
+}
+
+/* A complete sample leaves at once when the partial one next to it is later
+ * (the next sample's frames overtook it). */
+static void asm_complete_not_held_by_later(void)
+{
+    vsr_can_frame a[4], b[4];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    frames_of(1, 1, false, a);
+    frames_of(2, 2, false, b);
+    push_range(a, 0, 2, 100);
+    push_range(b, 0, 1, 110);
+    push_range(a, 2, 3, 120);
+    VT_CHECK(vsr_can_asm_ready(&A) == 1);
+}
+
+/* More than max_hold complete samples behind a partial one: it is given up,
+ * wherever their slots are (here the first complete one took slot 0). */
+static void asm_held_beyond_max_hold(void)
+{
+    vsr_can_frame s0[4], a[4], b[4], c[4], d[4];
+    uint32_t seqs[8];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(s0, 0, (int)frames_of(0, 0, false, s0), 100);    /* the reference */
+    frames_of(1, 1, false, a); frames_of(2, 2, false, b);
+    push_range(a, 0, 1, 200);                                    /* slot 0 */
+    push_range(b, 0, 2, 210);                                    /* slot 1 */
+    push_range(a, 1, 3, 220);                                    /* 1 complete: out, slot 0 free */
+    VT_CHECK(pop_seqs(seqs, 8) == 2 && seqs[1] == 1u);
+    push_range(c, 0, (int)frames_of(3, 3, false, c), 230);      /* slot 0, held behind 2 */
+    VT_CHECK(vsr_can_asm_ready(&A) == 0);
+    push_range(d, 0, (int)frames_of(4, 4, false, d), 240);      /* a second one behind 2: 2 given up */
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(pop_seqs(seqs, 8) == 2 && seqs[0] == 3u && seqs[1] == 4u);
+    VT_CHECK(st->incomplete_samples == 1 && st->incomplete_frames == 2 && balanced(st));
+}
+
+/* A MAG frame held back in its slot while a partial sample blocks it: when a
+ * frame finds the partial one timed out, the complete sample is released
+ * first, so its MAG frame (arriving then) is a late one. */
+static void asm_release_before_next_frame(void)
+{
+    vsr_can_frame a[4], b[4];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    frames_of(1, 1, false, a);
+    frames_of(2, 2, true, b);
+    push_range(a, 0, 1, 100);
+    push_range(b, 0, 3, 200);
+    VT_CHECK(vsr_can_asm_ready(&A) == 0);
+    VT_CHECK(vsr_can_asm_push(&A, &b[3], 10101u) == VSR_CAN_OK);
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    vsr_imu_sample o;
+    VT_CHECK(st->mag_late == 1 && st->incomplete_samples == 1);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.seq == 2u && o.has_mag);   /* patched in the queue */
+}
+
+/* Slot pressure: with every slot partial, a new sample pushes out the one
+ * with the smallest key (the oldest), wherever its slot; a free slot is
+ * used first. */
+static void asm_slot_pressure(void)
+{
+    vsr_can_frame f[6][4];
+    uint32_t seqs[8];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    for (uint32_t k = 0; k < 6; k++) frames_of(k, (uint8_t)k, false, f[k]);
+    push_range(f[0], 0, 3, 100);                                 /* the reference, out */
+    VT_CHECK(pop_seqs(NULL, 0) == 1);
+    for (int k = 1; k <= 4; k++) push_range(f[k], 0, 1, 100u + (uint64_t)k);   /* four partial */
+    push_range(f[5], 0, 1, 110);                                 /* 1 given up */
+    for (int k = 2; k <= 5; k++) push_range(f[k], 1, 3, 120u + (uint64_t)k);
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(pop_seqs(seqs, 8) == 4 && seqs[0] == 2u && seqs[3] == 5u && st->incomplete_samples == 1);
+
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f[0], 0, 3, 100);
+    for (int k = 1; k <= 4; k++) push_range(f[k], 0, 1, 100u + (uint64_t)k);
+    push_range(f[1], 1, 3, 106);                                 /* 1 out: slot 0 free */
+    VT_CHECK(pop_seqs(NULL, 0) == 2);
+    push_range(f[5], 0, 3, 110);
+    for (int k = 2; k <= 4; k++) push_range(f[k], 1, 3, 120u + (uint64_t)k);
+    VT_CHECK(pop_seqs(seqs, 8) == 4 && st->incomplete_samples == 0 && seqs[0] == 2u && seqs[3] == 5u);
+}
+
+/* A TIME frame with a new seq for a counter whose slot is in use ends that
+ * sample: emitted if complete (here held back), given up if not. */
+static void asm_new_sample_same_counter(void)
+{
+    vsr_can_frame a[4], b[4], b2[4];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    frames_of(1, 1, false, a);
+    frames_of(2, 2, false, b);
+    frames_of(20, 2, false, b2);                                 /* counter 2 again, seq 20 */
+    push_range(a, 0, 1, 100);
+    push_range(b, 0, 3, 110);                                    /* complete, held behind 1 */
+    push_range(b2, 0, 1, 120);
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(st->samples_ok == 1 && st->incomplete_samples == 0 && vsr_can_asm_ready(&A) == 1);
+
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(b, 0, 2, 110);                                    /* partial */
+    push_range(b2, 0, 1, 120);
+    VT_CHECK(st->samples_ok == 0 && st->incomplete_samples == 1 && st->incomplete_frames == 2 && balanced(st));
+}
+
+/* A slot is reset for each sample: clip bits and a MAG reading of the
+ * sample before in that slot do not carry over. */
+static void asm_slot_starts_clean(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_RATE), o;
+    vsr_can_frame f[4];
+    s.seq = 1; s.counter = 1; s.time_us = 1000;
+    s.clip = VSR_IMU_CLIP_GYRO | VSR_IMU_CLIP_ACCEL | VSR_IMU_CLIP_MAG;
+    s.has_mag = true;
+    vsr_can_encode_classic(&ids, &s, f);
+    static const int order[4] = {0, 1, 3, 2};                    /* MAG inside the sample */
+    for (int i = 0; i < 4; i++) (void)vsr_can_asm_push(&A, &f[order[i]], 100);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.has_mag && o.clip == (VSR_IMU_CLIP_GYRO | VSR_IMU_CLIP_ACCEL | VSR_IMU_CLIP_MAG));
+    s = vsr_imu_sample_default(VSR_IMU_RATE);
+    s.seq = 2; s.counter = 2; s.time_us = 2000;
+    push_range(f, 0, (int)vsr_can_encode_classic(&ids, &s, f), 200);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && !o.has_mag && o.clip == 0);
+}
+
+/* Keys: the counter of the last emitted sample is the farthest ahead (a new
+ * sample under it waits behind the next counter's partial one); before
+ * anything was emitted the first frame's counter is the next one. */
+static void asm_key_order(void)
+{
+    vsr_can_frame f[4], g[4];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f, 0, (int)frames_of(1, 5, false, f), 100);      /* counter 5 emitted */
+    VT_CHECK(pop_seqs(NULL, 0) == 1);
+    frames_of(2, 6, false, f);
+    push_range(f, 0, 1, 200);                                    /* counter 6: partial */
+    push_range(g, 0, (int)frames_of(30, 5, false, g), 210);     /* counter 5 again: complete */
+    VT_CHECK(vsr_can_asm_ready(&A) == 0);
+
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    frames_of(2, 5, false, f);
+    push_range(f, 0, 1, 100);                                    /* the first frame: counter 5 */
+    push_range(g, 0, (int)frames_of(1, 4, false, g), 110);      /* counter 4: behind it */
+    VT_CHECK(vsr_can_asm_ready(&A) == 0);
+}
+
+/* Late MAG frames: the queued sample with that counter and seq is patched
+ * (also the second one in the queue, and not another with the same seq),
+ * with its clip bits and valid bit; one whose sample was popped is offered
+ * through pop_mag with its clip bits. */
+static void asm_late_mag_patch(void)
+{
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_RATE), o;
+    vsr_can_frame f1[4], f2[4];
+    s.seq = 7; s.counter = 1; s.time_us = 1000; s.has_mag = true;
+    s.mag_b = v3(1.0f, 1.0f, 1.0f);
+    vsr_can_encode_classic(&ids, &s, f1);
+    s.counter = 2;                                              /* the same sample under the next counter */
+    s.mag_b = v3(2.0f, 2.0f, 2.0f);
+    s.clip = 0x040;                                             /* mag x */
+    vsr_can_encode_classic(&ids, &s, f2);
+    push_range(f1, 0, 3, 100);
+    push_range(f2, 0, 3, 110);
+    VT_CHECK(vsr_can_asm_push(&A, &f2[3], 120) == VSR_CAN_OK);  /* late, for the second */
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.counter == 1 && !o.has_mag && !(o.valid & VSR_IMU_VALID_MAG));
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.counter == 2 && o.has_mag && (o.valid & VSR_IMU_VALID_MAG) && o.clip == 0x040);
+    VT_NEAR(o.mag_b.x, 2.0, 1e-4);
+
+    s.seq = 8; s.counter = 3; s.valid = VSR_IMU_VALID_GYRO | VSR_IMU_VALID_ACCEL;   /* mag invalid */
+    vsr_can_encode_classic(&ids, &s, f1);
+    push_range(f1, 0, 3, 200);
+    VT_CHECK(vsr_can_asm_push(&A, &f1[3], 210) == VSR_CAN_OK);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.has_mag && !(o.valid & VSR_IMU_VALID_MAG));
+
+    s.seq = 9; s.counter = 4; s.clip = 0x080;                   /* mag y */
+    vsr_can_encode_classic(&ids, &s, f1);
+    push_range(f1, 0, 3, 300);
+    VT_CHECK(vsr_can_asm_pop(&A, NULL));
+    vsr_can_mag m;
+    VT_CHECK(vsr_can_asm_push(&A, &f1[3], 310) == VSR_CAN_OK && vsr_can_asm_pop_mag(&A, &m));
+    VT_CHECK(m.seq == 9u && m.clip == 0x080 && !m.valid);
+}
+
 void suite_can(void)
 {
     scaling_constants();
@@ -809,4 +1236,23 @@ void suite_can(void)
     asm_held_released_by_push();
     asm_fd();
     asm_garbage();
+    ids_limits();
+    other_ids();
+    decode_zeroes_other_fields();
+    encode_clears_frame();
+    clip_bits_as_given();
+    fd_exact_int32_limits();
+    fd_valid_bits();
+    sample_default_values();
+    asm_config_values();
+    asm_counter_repeat_skips();
+    asm_recent_samples();
+    asm_complete_not_held_by_later();
+    asm_held_beyond_max_hold();
+    asm_release_before_next_frame();
+    asm_slot_pressure();
+    asm_new_sample_same_counter();
+    asm_slot_starts_clean();
+    asm_key_order();
+    asm_late_mag_patch();
 }
