@@ -569,6 +569,480 @@ static void test_large_steps(void)
     VT_LE(worst, 4e-7);
 }
 
+/* ---- corners found unchecked by mutation testing (make mutate) ----------- */
+
+/* One fixed axis (no coning: the methods differ only in grouping). */
+static const rv AXIS = { 0.48, 0.6, -0.64 };
+static vsr_vec3 on_axis(double a) { return vsr_vec3_make((float)(AXIS.x * a), (float)(AXIS.y * a), (float)(AXIS.z * a)); }
+static rq about_axis(double angle) { rv a = { AXIS.x * angle, AXIS.y * angle, AXIS.z * angle }; return rv_to_quat(a); }
+
+/* w(t) of degree 1, 2 or 3 and its integral from 0. */
+static double poly_rate(int deg, double t)
+{
+    return deg == 1 ? 1.0 + 20.0 * t : deg == 2 ? 1.0 + 20.0 * t - 200.0 * t * t : 2.0 + 2000.0 * pow(t - 0.3, 3);
+}
+static double poly_angle(int deg, double t)
+{
+    return deg == 1 ? t + 10.0 * t * t : deg == 2 ? t + 10.0 * t * t - 200.0 / 3.0 * t * t * t
+                    : 2.0 * t + 500.0 * (pow(t - 0.3, 4) - pow(0.3, 4));
+}
+
+/* Integral over [a, b] of (t - n1)(t - n2)(t - n3) (Simpson: exact for a cubic). */
+static double defect(double a, double b, double n1, double n2, double n3)
+{
+    double m = 0.5 * (a + b);
+    double fa = (a - n1) * (a - n2) * (a - n3), fm = (m - n1) * (m - n2) * (m - n3), fb = (b - n1) * (b - n2) * (b - n3);
+    return (b - a) / 6.0 * (fa + 4.0 * fm + fb);
+}
+
+/* The angle the documented reconstruction gives for the degree-3 rate: the
+ * integral, less 2000 (its cubic coefficient) times the defects of the
+ * quadratics it uses, through samples 1-3 over [t0, t1] and [t1, t2], and
+ * through the last three over the provisional last interval (the final
+ * intervals between use the cubic through their four neighbours: exact). */
+static double cubic_recon_angle(const double *t, int k)
+{
+    double d = defect(t[0], t[1], t[1], t[2], t[3]) + defect(t[1], t[2], t[1], t[2], t[3]) +
+               defect(t[k - 1], t[k], t[k - 2], t[k - 1], t[k]);
+    return poly_angle(3, t[k]) - 2000.0 * d;
+}
+
+/* Rate samples of w(t) on one axis at spacings from `pattern` (0: 4 ms +- 40 %;
+ * 1: 2^-8 s and 2^-5 s alternating, neighbour ratios exactly 8 and 1/8;
+ * 2: 4 ms with one 40 ms gap, ratio 10; 3: 10 ms +- 30 %), n of them (at
+ * most 60); the worst error of vsr_att_get from sample `from` on, against
+ * the integral (degree 1, 2) or the reconstruction's own (degree 3). */
+static double poly_run(vsr_att_method m, int deg, int pattern, int n, int from)
+{
+    vsr_att s;
+    vsr_att_init(&s, vsr_quat_identity(), m);
+    vt_rng r = vt_rng_make(123);
+    double t[61] = { 0 }, worst = 0;
+    for (int k = 1; k <= n; k++) {
+        float dt = pattern == 0 ? (float)(4e-3 * (1.0 + 0.4 * vt_rng_uniform(&r, -1.0, 1.0)))
+                 : pattern == 1 ? ((k & 1) ? 0x1p-8f : 0x1p-5f)
+                 : pattern == 2 ? (k == 10 ? 40e-3f : 4e-3f) : (float)(10e-3 * (1.0 + 0.3 * vt_rng_uniform(&r, -1.0, 1.0)));
+        t[k] = t[k - 1] + (double)dt;
+        vsr_att_add_rate(&s, on_axis(poly_rate(deg, t[k])), dt);
+        if (k < from) continue;
+        double want = deg == 3 ? cubic_recon_angle(t, k) : poly_angle(deg, t[k]);
+        double e = err_of(about_axis(want), vsr_att_get(&s));
+        if (e > worst) worst = e;
+    }
+    return worst;
+}
+
+/* RECON_CUBIC on one axis: a rate linear in time is integrated exactly from
+ * the second sample on (the first interval on the line through samples 1
+ * and 2), a quadratic one from the third (every interval, final or
+ * provisional, on the quadratic or cubic through its neighbours), for any
+ * spacing with neighbour ratios within 8 (exactly 8 too) and, linear, across
+ * a gap beyond it; a cubic one under jitter exactly as documented (the
+ * cubic on the final intervals, quadratics at the start and the end). */
+static void test_rate_polynomials(void)
+{
+    double worst = 0;
+    static const vsr_att_method ms[3] = { VSR_ATT_EXACT, VSR_ATT_CONING2, VSR_ATT_CONING3 };
+    for (int i = 0; i < 3; i++) {
+        double e[5] = { poly_run(ms[i], 1, 0, 60, 2), poly_run(ms[i], 2, 0, 60, 3), poly_run(ms[i], 2, 1, 20, 3),
+                        poly_run(ms[i], 1, 2, 30, 2), poly_run(ms[i], 3, 3, 60, 3) };
+        for (int j = 0; j < 5; j++) if (e[j] > worst) worst = e[j];
+    }
+    vt_measure("rate_polynomial_worst", worst, "rad");
+    VT_LE(worst, 3e-7);
+}
+
+/* The documented uniform-spacing increments of RECON_CUBIC over [t[j-1], t[j]]
+ * after samples w[1..k] (h = 1), each replaced by the closing sample's own
+ * w[j] h when it exceeds VSR_ATT_MAX_STEP: final cubic h/24 (-1, 13, 13, -1),
+ * at the start the quadratics h/12 (23, -16, 5) and h/12 (5, 8, -1), the
+ * provisional h/12 (-1, 8, 5), (w1 + w2) / 2 and the line (3 w1 - w2) / 2. */
+static double capped(double mean, double own, double h)
+{
+    return fabs(mean * h) <= (double)VSR_ATT_MAX_STEP ? mean * h : own * h;
+}
+static double cubic_angle(const double *w, int k, double h)
+{
+    if (k == 1) return w[1] * h;
+    if (k == 2) return capped((3 * w[1] - w[2]) / 2, w[1], h) + capped((w[1] + w[2]) / 2, w[2], h);
+    double a = capped((23 * w[1] - 16 * w[2] + 5 * w[3]) / 12, w[1], h) + capped((5 * w[1] + 8 * w[2] - w[3]) / 12, w[2], h);
+    for (int j = 3; j < k; j++) a += capped((-w[j - 2] + 13 * w[j - 1] + 13 * w[j] - w[j + 1]) / 24, w[j], h);
+    return a + capped((-w[k - 2] + 8 * w[k - 1] + 5 * w[k]) / 12, w[k], h);
+}
+
+/* Rates that jump by orders of magnitude (one axis, 1 ms): an increment the
+ * reconstruction overshoots beyond VSR_ATT_MAX_STEP is the closing sample's
+ * own w h instead, in every interval kind, final or provisional. */
+static void test_increment_cap(void)
+{
+    const double h = 1e-3;
+    vt_rng r = vt_rng_make(321);
+    double worst = 0;
+    int caps = 0;
+    for (int run = 0; run < 20; run++) {
+        double w[41];
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_EXACT);
+        for (int k = 1; k <= 40; k++) {
+            uint64_t x = vt_rng_u64(&r);
+            double spike = vt_rng_uniform(&r, 2500.0, 3100.0);
+            w[k] = (x % 3u) == 0 ? ((x & 8u) ? spike : -spike) : vt_rng_uniform(&r, -50.0, 50.0);
+            w[k] = (double)(float)w[k];
+            vsr_att_add_rate(&s, on_axis(w[k]), (float)h);
+            double e = err_of(about_axis(cubic_angle(w, k, h)), vsr_att_get(&s));
+            if (e > worst) worst = e;
+        }
+        if (fabs(w[1] * 23 - 16 * w[2] + 5 * w[3]) / 12 * h > 3.2) caps++;
+    }
+    vt_measure("increment_cap_worst", worst, "rad");
+    VT_LE(worst, 2e-5);
+    VT_CHECK(caps > 0);
+}
+
+/* The angle one step of a turns by: a, but 2 atan(a / 2) for EULER (q + ½ q a, renormalised). */
+static double step_angle(int m, double a) { return m == VSR_ATT_EULER ? 2.0 * atan(0.5 * a) : a; }
+
+/* Switching input kinds (att.h): rate samples, then delta-angles, then rates
+ * again, on one axis so that the truth is the sum: the pending rate
+ * intervals are committed once when delta-angles start (every method, both
+ * reconstructions), a delta-angle held open by RK4 is committed when rates
+ * start, and the first rate sample after delta-angles integrates back with
+ * its own rate (the history restarted). */
+static void test_mixed_inputs(void)
+{
+    double worst = 0;
+    for (int m = VSR_ATT_EULER; m <= VSR_ATT_CONING3; m++)
+        for (int rc = 0; rc < 2; rc++) {
+            vsr_att s;
+            vsr_att_init_recon(&s, vsr_quat_identity(), (vsr_att_method)m, rc ? VSR_ATT_RECON_TRAPEZOID : VSR_ATT_RECON_CUBIC);
+            const float dt = 1e-3f;
+            double angle = 0;
+            for (int n = 1; n <= 5; n++) {                  /* rates, then delta-angles, several times */
+                for (int k = 0; k < n; k++) { vsr_att_add_rate(&s, on_axis(2.0 * n), dt); angle += step_angle(m, 2.0 * n * (double)dt); }
+                double e = err_of(about_axis(angle), vsr_att_get(&s));
+                if (e > worst) worst = e;
+                for (int k = 0; k < 7 - n; k++) { vsr_att_add_dtheta(&s, on_axis(0.01 * n)); angle += step_angle(m, (double)(float)(0.01 * n)); }
+                if ((7 - n) % 6 == 0 || m != VSR_ATT_RK4) {   /* RK4 holds an odd delta-angle open */
+                    e = err_of(about_axis(angle), vsr_att_get(&s));
+                    if (e > worst) worst = e;
+                }
+            }
+            vsr_att_add_rate(&s, on_axis(3.0), dt);
+            angle += step_angle(m, 3.0 * (double)dt);
+            double e = err_of(about_axis(angle), vsr_att_get(&s));
+            if (e > worst) worst = e;
+        }
+    vt_measure("mixed_inputs_worst", worst, "rad");
+    VT_LE(worst, 1e-6);
+}
+
+
+/* Every accepted sample is counted, on each entry point (the CONING2
+ * delta-angle hot path included); none rejected. */
+static void test_accepted_counted(void)
+{
+    for (int m = VSR_ATT_EULER; m <= VSR_ATT_CONING3; m++) {
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_identity(), (vsr_att_method)m);
+        for (int k = 0; k < 3; k++) vsr_att_add_dtheta(&s, on_axis(1e-3));
+        for (int k = 0; k < 2; k++) vsr_att_add_dtheta_dt(&s, on_axis(1e-3), 1e-3f);
+        for (int k = 0; k < 2; k++) vsr_att_add_rate(&s, on_axis(1.0), 1e-3f);
+        vsr_att_add_dtheta(&s, on_axis(1e-3));
+        VT_CHECK(vsr_att_accepted(&s) == 8u && vsr_att_rejected(&s) == 0u);
+    }
+}
+
+/* The limits themselves are accepted (att.h: "above VSR_ATT_MAX_STEP" is
+ * refused): |dtheta| and |omega| dt of exactly VSR_ATT_MAX_STEP on every
+ * entry point (the CONING2 hot path too), dt = FLT_MAX. RK4 keeps a previous
+ * rate whose increment over the new dt is exactly the limit. */
+static void test_step_limits(void)
+{
+    vsr_vec3 mx = vsr_vec3_make(VSR_ATT_MAX_STEP, 0.0f, 0.0f), zero = vsr_vec3_make(0.0f, 0.0f, 0.0f);
+    for (int m = VSR_ATT_EULER; m <= VSR_ATT_CONING3; m++) {
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_identity(), (vsr_att_method)m);
+        vsr_att_add_dtheta(&s, mx);
+        vsr_att_add_dtheta(&s, mx);
+        vsr_att_add_dtheta_dt(&s, mx, 1e-3f);
+        vsr_att_add_dtheta_dt(&s, zero, FLT_MAX);
+        vsr_att_add_rate(&s, mx, 1.0f);
+        vsr_att_add_rate(&s, zero, FLT_MAX);
+        VT_CHECK(vsr_att_accepted(&s) == 6u && vsr_att_rejected(&s) == 0u);
+    }
+    vsr_att s;
+    vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_RK4);
+    vsr_att_add_rate(&s, mx, 1.0f);                       /* pi over its 1 s */
+    vsr_quat q1 = vsr_att_get(&s);
+    vsr_att_add_rate(&s, zero, 1.0f);                     /* linear from pi rad/s to 0: about pi / 2 more */
+    VT_NEAR(vsr_quat_angle_between(q1, vsr_att_get(&s)), 0.5 * PI_D, 0.05);   /* RK4 over a pi step: ~1 % */
+}
+
+/* The compensated delta-angle path at large constant increments on one
+ * axis: 0.25 rad (EXACT: the series goes up to 0.3 rad) and pairs of 0.12
+ * rad (CONING2, 0.24), on the truth; and 1e4 increments of 0.29 rad keep the
+ * rounding of the increment from adding up (2900 rad turned). */
+static void test_dtheta_dt_large(void)
+{
+    double worst = 0;
+    for (int i = 0; i < 2; i++) {
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_identity(), i ? VSR_ATT_CONING2 : VSR_ATT_EXACT);
+        vsr_vec3 d = on_axis(i ? 0.12 : 0.25);
+        for (int k = 1; k <= 100; k++) {
+            vsr_att_add_dtheta_dt(&s, d, 1e-3f);
+            if (i && (k & 1)) continue;
+            rv dd = rv_of(d), a = { dd.x * k, dd.y * k, dd.z * k };
+            double e = err_of(rv_to_quat(a), vsr_att_get(&s));
+            if (e > worst) worst = e;
+        }
+    }
+    vsr_att s;
+    vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_EXACT);
+    vsr_vec3 d = on_axis(0.29);
+    const int n = 10000;
+    for (int k = 0; k < n; k++) vsr_att_add_dtheta_dt(&s, d, 1e-3f);
+    rv dd = rv_of(d), a = { dd.x * n, dd.y * n, dd.z * n };
+    double e_long = err_of(rv_to_quat(a), vsr_att_get(&s));
+    vt_measure("dtheta_dt_large_worst", worst, "rad");
+    vt_measure("dtheta_dt_2900rad_err", e_long, "rad");
+    VT_LE(worst, 1e-6);
+    VT_LE(e_long, 2e-5);
+}
+
+/* Q(phi) in double from a rotation vector given as float components sum. */
+static rq rq_from_rv(rv a) { return rv_to_quat(a); }
+static rv rv_add_cross(rv s, vsr_vec3 a, vsr_vec3 b, double k)
+{
+    rv x = rv_of(a), y = rv_of(b);
+    s.x += k * (x.y * y.z - x.z * y.y); s.y += k * (x.z * y.x - x.x * y.z); s.z += k * (x.x * y.y - x.y * y.x);
+    return s;
+}
+
+/* CONING2: a delta-angle without a duration (vsr_att_add_dtheta) pairs with
+ * the equal-duration 2/3 whatever the duration of the other (also through
+ * the hot path after a timed pair). CONING3: durations with a ratio to their
+ * mean beyond 8 use the equal-duration weights (27/40, 9/20, 27/40). */
+static void test_weights_fallback(void)
+{
+    vsr_vec3 a = vsr_vec3_make(0.08f, -0.03f, 0.05f), b = vsr_vec3_make(-0.02f, 0.09f, 0.04f), c = vsr_vec3_make(0.05f, 0.05f, -0.07f);
+    rv ra = rv_of(a), rb = rv_of(b), rc = rv_of(c);
+    rv sab = { ra.x + rb.x, ra.y + rb.y, ra.z + rb.z };
+    rq want2 = rq_from_rv(rv_add_cross(sab, a, b, 2.0 / 3.0));
+    double worst = 0;
+    for (int k = 0; k < 3; k++) {
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_CONING2);
+        rq want = want2;
+        if (k) {                                           /* a timed pair first: 2 c about one axis */
+            vsr_att_add_dtheta_dt(&s, c, 2e-3f);
+            vsr_att_add_dtheta_dt(&s, c, 2e-3f);
+            rv c2 = { 2 * rc.x, 2 * rc.y, 2 * rc.z };
+            want = rq_mul(rq_from_rv(c2), want2);
+        }
+        vsr_att_add_dtheta(&s, a);
+        vsr_att_add_dtheta_dt(&s, b, k == 1 ? 1e-3f : 0.5f);
+        double e = err_of(want, vsr_att_get(&s));
+        if (e > worst) worst = e;
+    }
+    static const float durs[3][3] = { { 10e-3f, 0.5e-3f, 10e-3f }, { 1e-3f, 1e-3f, 30e-3f }, { 30e-3f, 1e-3f, 1e-3f } };
+    for (int k = 0; k < 3; k++) {
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_CONING3);
+        vsr_att_add_dtheta_dt(&s, a, durs[k][0]);
+        vsr_att_add_dtheta_dt(&s, b, durs[k][1]);
+        vsr_att_add_dtheta_dt(&s, c, durs[k][2]);
+        rv sum = { ra.x + rb.x + rc.x, ra.y + rb.y + rc.y, ra.z + rb.z + rc.z };
+        sum = rv_add_cross(rv_add_cross(rv_add_cross(sum, a, b, 27.0 / 40.0), a, c, 9.0 / 20.0), b, c, 27.0 / 40.0);
+        double e = err_of(rq_from_rv(sum), vsr_att_get(&s));
+        if (e > worst) worst = e;
+    }
+    vt_measure("weights_fallback_worst", worst, "rad");
+    VT_LE(worst, 2e-7);
+}
+
+
+
+/* Constant rates (random axes, ~2 rad/s), rate input, 1e5 samples (~200
+ * rad): EXACT, CONING2 and CONING3 carry the rounding of each increment
+ * (the low parts of phi and of Q(phi) - 1) instead of repeating it. */
+static void test_constant_rates_compensated(void)
+{
+    vt_rng r = vt_rng_make(5);
+    double worst = 0;
+    const float dt = 1e-3f;
+    const long n = 100000;
+    static const vsr_att_method ms[3] = { VSR_ATT_EXACT, VSR_ATT_CONING2, VSR_ATT_CONING3 };
+    for (int j = 0; j < 6; j++) {
+        vsr_vec3 w = draw_vec3(&r, 2.0);
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_identity(), ms[j % 3]);
+        for (long i = 0; i < n; i++) vsr_att_add_rate(&s, w, dt);
+        rv wd = rv_of(w);
+        double T = (double)n * (double)dt;
+        rv ph = { wd.x * T, wd.y * T, wd.z * T };
+        double e = err_of(rv_to_quat(ph), vsr_att_get(&s));
+        if (e > worst) worst = e;
+    }
+    vt_measure("constant_rates_1e5_worst", worst, "rad");
+    VT_LE(worst, 2e-6);
+}
+
+/* One RK4 step in double over [t, t + T] of dq/dt = ½ q (x) (0, a + b t). */
+static rq rk4_step_linear(rq q, rv a, rv b, double t, double T)
+{
+    rq k[4];
+    double ts[4] = { t, t + T / 2, t + T / 2, t + T }, cs[4] = { 0, 0.5, 0.5, 1 };
+    for (int j = 0; j < 4; j++) {
+        rq qj = q;
+        if (j) { qj.w += cs[j] * T * k[j - 1].w; qj.x += cs[j] * T * k[j - 1].x; qj.y += cs[j] * T * k[j - 1].y; qj.z += cs[j] * T * k[j - 1].z; }
+        rq w = { 0, a.x + b.x * ts[j], a.y + b.y * ts[j], a.z + b.z * ts[j] };
+        k[j] = rq_scale(rq_mul(qj, w), 0.5);
+    }
+    q.w += T / 6 * (k[0].w + 2 * k[1].w + 2 * k[2].w + k[3].w);
+    q.x += T / 6 * (k[0].x + 2 * k[1].x + 2 * k[2].x + k[3].x);
+    q.y += T / 6 * (k[0].y + 2 * k[1].y + 2 * k[2].y + k[3].y);
+    q.z += T / 6 * (k[0].z + 2 * k[1].z + 2 * k[2].z + k[3].z);
+    return q;
+}
+
+/* The increment of a + b t over [t0, t1]. */
+static vsr_vec3 lin_increment(rv a, rv b, double t0, double t1)
+{
+    double h = t1 - t0, m = 0.5 * (t1 * t1 - t0 * t0);
+    return vsr_vec3_make((float)(a.x * h + b.x * m), (float)(a.y * h + b.y * m), (float)(a.z * h + b.z * m));
+}
+
+/* RK4 on delta-angles with durations 4 and 8 ms (vsr_att_add_dtheta_dt): each
+ * pair is one RK4 step on the linear rate that reproduces both increments,
+ * which for a rate linear in time is that rate (against the same RK4 step in
+ * double on it). */
+static void test_rk4_unequal(void)
+{
+    rv a = { 1.5, -1.0, 0.6 }, b = { -12.0, 16.0, 12.0 };
+    vsr_att s;
+    vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_RK4);
+    rq q = rq_make(1, 0, 0, 0);
+    double t = 0, worst = 0;
+    for (int k = 0; k < 20; k++) {
+        double h1 = 4e-3, h2 = 8e-3;
+        vsr_att_add_dtheta_dt(&s, lin_increment(a, b, t, t + h1), (float)h1);
+        vsr_att_add_dtheta_dt(&s, lin_increment(a, b, t + h1, t + h1 + h2), (float)h2);
+        q = rq_normalize(rk4_step_linear(q, a, b, t, h1 + h2));
+        t += h1 + h2;
+        double e = err_of(q, vsr_att_get(&s));
+        if (e > worst) worst = e;
+    }
+    vt_measure("rk4_unequal_pairs_worst", worst, "rad");
+    VT_LE(worst, 3e-7);
+}
+
+/* Switching from rates to delta-angles with unequal spacings, under a rate
+ * linear in time (its increments known exactly) that turns fast (the cross
+ * products count): the pending intervals are fed with their own durations,
+ * so CONING2 pairs them with T^2 / (6 h1 h2); CONING3 groups them with the
+ * next delta-angle; one rate sample pairs with a timed delta-angle. */
+static void test_switch_weights(void)
+{
+    rv a = { 30.0, 0.0, 0.0 }, b = { 0.0, 3e4, -1e4 };
+    static const double dts[4] = { 1e-3, 2e-3, 1e-3, 2e-3 };
+    double worst = 0;
+    for (int n = 1; n <= 4; n++) {                       /* n rate samples, then the switch */
+        for (int m3 = 0; m3 < 2; m3++) {
+            if (m3 && n != 2) continue;
+            vsr_att s;
+            vsr_att_init(&s, vsr_quat_identity(), m3 ? VSR_ATT_CONING3 : VSR_ATT_CONING2);
+            double t[5] = { 0 };
+            vsr_vec3 I[4];
+            for (int k = 1; k <= n; k++) {
+                t[k] = t[k - 1] + dts[k - 1];
+                vsr_att_add_rate(&s, vsr_vec3_make((float)(a.x + b.x * t[k]), (float)(a.y + b.y * t[k]), (float)(a.z + b.z * t[k])),
+                                 (float)dts[k - 1]);
+                I[k - 1] = lin_increment(a, b, t[k - 1], t[k]);
+                if (n == 1) I[0] = vsr_vec3_scale(vsr_vec3_make((float)(a.x + b.x * t[1]), (float)(a.y + b.y * t[1]),
+                                                                (float)(a.z + b.z * t[1])), (float)dts[0]);   /* held constant */
+            }
+            vsr_vec3 d = vsr_vec3_make(0.0f, 0.0f, 0.02f);
+            rq want;
+            if (n == 1) {                                 /* the one pending increment pairs with a timed one */
+                vsr_att_add_dtheta_dt(&s, d, 2e-3f);
+                rv sum = { rv_of(I[0]).x + d.x, rv_of(I[0]).y + d.y, rv_of(I[0]).z + d.z };
+                want = rv_to_quat(rv_add_cross(sum, I[0], d, 9.0 / 12.0));
+            } else if (m3) {                              /* CONING3: (I1, I2, d), equal-duration weights */
+                vsr_att_add_dtheta(&s, d);
+                rv x = rv_of(I[0]), y = rv_of(I[1]);
+                rv sum = { x.x + y.x + d.x, x.y + y.y + d.y, x.z + y.z + d.z };
+                sum = rv_add_cross(rv_add_cross(rv_add_cross(sum, I[0], I[1], 27.0 / 40.0), I[0], d, 9.0 / 20.0), I[1], d, 27.0 / 40.0);
+                want = rv_to_quat(sum);
+            } else {                                      /* CONING2: pairs (I1, I2) and (I3, I4), k = 9/12 */
+                vsr_att_add_dtheta(&s, vsr_vec3_make(0.0f, 0.0f, 0.0f));
+                rq q = rq_make(1, 0, 0, 0);
+                for (int p = 0; p + 1 < n; p += 2) {
+                    rv x = rv_of(I[p]), y = rv_of(I[p + 1]);
+                    rv sum = { x.x + y.x, x.y + y.y, x.z + y.z };
+                    q = rq_mul(q, rv_to_quat(rv_add_cross(sum, I[p], I[p + 1], 9.0 / 12.0)));
+                }
+                if (n & 1) q = rq_mul(q, rv_to_quat(rv_of(I[n - 1])));
+                want = q;
+            }
+            double e = err_of(want, vsr_att_get(&s));
+            if (e > worst) worst = e;
+        }
+    }
+    vt_measure("switch_weights_worst", worst, "rad");
+    VT_LE(worst, 1e-6);
+}
+
+/* The first interval next to a spacing ratio beyond 8 (1 ms, then 10 ms):
+ * integrated with the first sample's rate held constant (att.h), the rest
+ * exact for a rate linear in time. */
+static void test_first_interval_gap(void)
+{
+    vsr_att s;
+    vsr_att_init(&s, vsr_quat_identity(), VSR_ATT_EXACT);
+    static const float dts[4] = { 1e-3f, 10e-3f, 10e-3f, 10e-3f };
+    double t = 0, worst = 0, w1 = 0;
+    for (int k = 0; k < 4; k++) {
+        t += (double)dts[k];
+        double w = (double)(float)poly_rate(1, t);
+        if (k == 0) w1 = w;
+        vsr_att_add_rate(&s, on_axis(w), dts[k]);
+        if (k == 0) continue;
+        double want = w1 * (double)dts[0] + poly_angle(1, t) - poly_angle(1, (double)dts[0]);
+        double e = err_of(about_axis(want), vsr_att_get(&s));
+        if (e > worst) worst = e;
+    }
+    VT_LE(worst, 1e-7);
+}
+
+/* CONING3 under strong coning (5 deg at 25 Hz, |W h| up to 0.2) with
+ * durations that repeat 0.6, 1.4, 1.0 ms, or 1, 1, 1.5 ms (two equal): the
+ * jitter-aware weights cancel the same orders as equal durations do, so the
+ * error stays that of equal durations (the equal-duration set would leave
+ * the (W h)^3 order). */
+static double coning3_pattern(const double *hs)
+{
+    cone k = cone_make(5.0, 25.0);
+    vsr_att s;
+    vsr_att_init(&s, rq_to_f(cone_truth(&k)), VSR_ATT_CONING3);
+    for (long n = 0; n < 6000; n++) {
+        double h = hs[n % 3];
+        vsr_att_add_dtheta_dt(&s, cone_step(&k, h, n), (float)h);
+    }
+    return err_of(cone_truth(&k), vsr_att_get(&s));
+}
+static void test_coning3_durations(void)
+{
+    static const double eq[3] = { 1e-3, 1e-3, 1e-3 }, p1[3] = { 0.6e-3, 1.4e-3, 1e-3 }, p2[3] = { 1e-3, 1e-3, 1.5e-3 };
+    static const double eq2[3] = { 7e-3 / 6.0, 7e-3 / 6.0, 7e-3 / 6.0 };
+    double e0 = coning3_pattern(eq), e1 = coning3_pattern(p1), e02 = coning3_pattern(eq2), e2 = coning3_pattern(p2);
+    vt_measure("coning3_strong_equal_err", e0, "rad");
+    vt_measure("coning3_strong_jitter_err", e1, "rad");
+    vt_measure("coning3_strong_two_equal_err", e2, "rad");
+    VT_LE(e1, 3.0 * e0 + 1e-6);
+    VT_LE(e2, 3.0 * e02 + 1e-6);
+}
+
 void suite_att(void)
 {
     test_large_steps();
@@ -583,4 +1057,16 @@ void suite_att(void)
     test_coning_dtheta();
     test_coning_rate();
     test_jitter();
+    test_rate_polynomials();
+    test_increment_cap();
+    test_mixed_inputs();
+    test_accepted_counted();
+    test_step_limits();
+    test_dtheta_dt_large();
+    test_weights_fallback();
+    test_constant_rates_compensated();
+    test_rk4_unequal();
+    test_switch_weights();
+    test_first_interval_gap();
+    test_coning3_durations();
 }
