@@ -146,6 +146,26 @@ static void test_interp_seed(void)
     VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, 3.0f), rq_of(u20)) < 8 * EPS);
 }
 
+/* interp_seed corners (found unchecked by mutation testing): a non-finite
+ * phi gives U10 itself (interp.h); a negative one is clamped to 0; antipodal
+ * inputs give U10. */
+static void test_interp_seed_phi(void)
+{
+    vsr_quat u10 = vsr_quat_normalize(vsr_quat_make(0.1f, 0.9f, -0.3f, 0.2f));
+    vsr_quat u20 = vsr_quat_normalize(vsr_quat_make(0.8f, -0.1f, 0.5f, 0.2f));
+    const float bad[3] = { NAN, INFINITY, -INFINITY };
+    int wrong = 0;
+    for (int i = 0; i < 3; i++) {
+        vsr_quat x = vsr_quat_interp_seed(u10, u20, bad[i]);
+        if (!(x.w == u10.w && x.x == u10.x && x.y == u10.y && x.z == u10.z)) wrong++;
+    }
+    VT_CHECK(wrong == 0);
+    VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, -0.5f), rq_of(u10)) < 2 * EPS);
+    /* U20 = -U10: U21 = -1 has no direction; U10 itself, unit (not cos(phi) U10) */
+    vsr_quat x = vsr_quat_interp_seed(u10, vsr_quat_scale(u10, -1.0f), 1.0f);
+    VT_CHECK(x.w == u10.w && x.x == u10.x && x.y == u10.y && x.z == u10.z);
+}
+
 void suite_interp(void)
 {
     test_slerp_bound();
@@ -153,4 +173,5 @@ void suite_interp(void)
     test_slerp_corners();
     test_nlerp();
     test_interp_seed();
+    test_interp_seed_phi();
 }

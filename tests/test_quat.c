@@ -269,6 +269,34 @@ static void test_deriv(void)
     VT_CHECK(quat_eq(dn, vsr_quat_deriv(u0, w), 1e-6f));
 }
 
+/* Corners found unchecked by mutation testing (make mutate): a NaN in any
+ * one component makes norm_scaled NaN (not Inf), also next to an Inf; the
+ * predicates hold at tol 0 for exactly parallel / perpendicular parts, and
+ * for a zero vector part at any tol; the
+ * angle ignores the scale of u, near FLT_MAX and near FLT_MIN. */
+static void test_mutation_corners(void)
+{
+    int bad = 0;
+    for (int i = 0; i < 4; i++) {
+        float c[4] = { 1, 2, 3, 4 };
+        c[i] = NAN;
+        if (!isnan(vsr_quat_norm_scaled(c[0], c[1], c[2], c[3]))) bad++;
+        c[(i + 1) % 4] = INFINITY;
+        if (!isnan(vsr_quat_norm_scaled(c[0], c[1], c[2], c[3]))) bad++;
+    }
+    VT_CHECK(bad == 0);
+    vsr_quat p = Q(0.3f, 1, -2, 0.5f);
+    VT_CHECK(vsr_quat_parallel(p, vsr_quat_scale(p, 4.0f), 0.0f));
+    VT_CHECK(vsr_quat_perpendicular(Q(1, 1, 0, 0), Q(-1, 0, 0, 3), 0.0f));
+    /* a zero vector part is parallel and perpendicular to everything (quat.h), whatever tol */
+    VT_CHECK(vsr_quat_parallel(Q(1, 0, 0, 0), p, -1.0f) && vsr_quat_perpendicular(p, Q(2, 0, 0, 0), -1.0f));
+    VT_CHECK(vsr_quat_parallel(Q(1, 0, 0, 0), Q(3, 0, 0, 0), -1.0f));
+    vsr_quat u = vsr_quat_normalize(Q(0.3f, -0.5f, 0.7f, 0.4f));
+    float a = vsr_quat_angle(u);
+    VT_NEAR(vsr_quat_angle(vsr_quat_scale(u, 1e30f)), a, 4 * EPS);
+    VT_NEAR(vsr_quat_angle(vsr_quat_scale(u, 1e-30f)), a, 4 * EPS);
+}
+
 void suite_quat(void)
 {
     test_hamilton_basis();
@@ -280,4 +308,5 @@ void suite_quat(void)
     test_angle();
     test_parallel_perpendicular();
     test_deriv();
+    test_mutation_corners();
 }

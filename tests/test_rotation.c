@@ -353,6 +353,8 @@ static void test_rotvec(void)
     VT_NEAR(un.x, sqrt(0.5), 2 * EPS); VT_NEAR(un.y, -sqrt(0.5), 2 * EPS);
     un = vsr_vec3_normalize(vsr_vec3_make(0, INFINITY, 0));
     VT_CHECK(un.x == 0 && un.y == 0 && un.z == 0);
+    un = vsr_vec3_normalize(vsr_vec3_make(0, 0, 0));
+    VT_CHECK(un.x == 0 && un.y == 0 && un.z == 0);
 }
 
 static void test_euler(void)
@@ -470,6 +472,141 @@ static void test_two_vectors(void)
     VT_CHECK(vsr_quat_from_two_vectors(vsr_vec3_make(NAN, 0, 0), vsr_vec3_make(1, 0, 0)).w >= 1.0f);
 }
 
+/* DCM corners found unchecked by mutation testing: from_mat3 gives w >= 0
+ * (rotation.h) for rotations and non-orthogonal matrices alike, and the
+ * nearest rotation still at a defect of 0.1 (its documented limit, 8 power
+ * steps); from_mat3_orthonormal gives the identity when the entries of its
+ * pivot column overflow when summed (each half of the sum, or both halves
+ * together). */
+static void test_dcm_corners(void)
+{
+    vt_rng r = vt_rng_make(29);
+    int neg = 0;
+    double worst = 0;
+    for (int n = 0; n < 2000; n++) {
+        vsr_mat3 m = vsr_quat_to_mat3(draw_unit_quat(&r));
+        double defect = n % 2 ? 0.1 : 0.0;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] += (float)vt_rng_uniform(&r, -defect, defect);
+        vsr_quat q = vsr_quat_from_mat3(m);
+        if (!(q.w >= 0.0f)) neg++;
+        if (!(n % 2)) continue;
+        rm rmm;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        double e = rq_dist_sign(q, rm_to_quat(rm_nearest_rotation(rmm)));
+        if (e > worst) worst = e;
+    }
+    vt_measure("from_mat3_nearest_err_defect1e-1", worst, "abs");
+    VT_CHECK(neg == 0);
+    VT_LE(worst, 2e-6);
+    static const float big[3][9] = {                     /* m00 m01 m02 / m10 m11 m12 / m20 m21 m22 */
+        { 3e38f, 0, 0, 0, 0, 0, 0, 3e38f, 0 },            /* w + x = 6e38 */
+        { 0.5f, 0, 3e38f, 3e38f, 0.5f, 0, 0, 0, 0.5f },   /* y + z = 6e38 */
+        { 2e38f, 0, 2e38f, 0, 0, 0, 0, 0, 0 },            /* w + x = 2e38, y + z = 2e38 */
+    };
+    int bad = 0;
+    for (int k = 0; k < 3; k++) {
+        vsr_mat3 m;
+        for (int i = 0; i < 9; i++) m.m[i / 3][i % 3] = big[k][i];
+        vsr_quat q = vsr_quat_from_mat3_orthonormal(m);
+        if (!(q.w == 1.0f && q.x == 0 && q.y == 0 && q.z == 0)) bad++;
+    }
+    VT_CHECK(bad == 0);
+}
+
+/* ---- corners found unchecked by mutation testing (make mutate) ---------- */
+
+/* to_rotvec: the identity and -identity give exactly zero; at exactly pi the
+ * sign follows u_v (rotation.h), for w = +0 and -0 alike; an infinite u gives
+ * zero; small angles (the series below |u_v| = 1e-3 w) to 2 eps relative
+ * against the double inverse of the same float quaternion. */
+static void test_rotvec_corners(void)
+{
+    vsr_vec3 z = vsr_quat_to_rotvec(vsr_quat_identity()), zn = vsr_quat_to_rotvec(vsr_quat_make(-1, 0, 0, 0));
+    VT_CHECK(z.x == 0 && z.y == 0 && z.z == 0 && zn.x == 0 && zn.y == 0 && zn.z == 0);
+    vsr_vec3 px = vsr_quat_to_rotvec(vsr_quat_make(0.0f, 1, 0, 0)), pxm = vsr_quat_to_rotvec(vsr_quat_make(-0.0f, 1, 0, 0));
+    vsr_vec3 py = vsr_quat_to_rotvec(vsr_quat_make(0.0f, 0, -1, 0));
+    VT_CHECK(px.x > 3.14159f && pxm.x > 3.14159f && py.y < -3.14159f);
+    int bad = 0;
+    for (int i = 0; i < 4; i++) {
+        float c[4] = { 0.5f, 0.5f, 0.5f, 0.5f };
+        c[i] = INFINITY;
+        vsr_vec3 v = vsr_quat_to_rotvec(vsr_quat_make(c[0], c[1], c[2], c[3]));
+        if (v.x != 0 || v.y != 0 || v.z != 0) bad++;
+    }
+    VT_CHECK(bad == 0);
+    vt_rng r = vt_rng_make(27);
+    double worst = 0;
+    for (int n = 0; n < 2000; n++) {
+        vsr_vec3 a = vsr_vec3_scale(draw_unit_vec3(&r), (float)pow(10.0, vt_rng_uniform(&r, -6, log10(1.9e-3))));
+        vsr_quat q = vsr_quat_from_rotvec(a);
+        rv ref = rq_to_rotvec(rq_of(q));
+        double e = vdist(vsr_quat_to_rotvec(q), ref) / rv_norm(ref);
+        if (e / EPS > worst) worst = e / EPS;
+    }
+    vt_measure("to_rotvec_small_err", worst, "eps rel");
+    VT_LE(worst, 2);
+}
+
+/* Euler: from_euler gives w >= 0 (rotation.h); a zero or non-finite u gives
+ * all zero angles; at gimbal lock (hab / hcd within 1e-7) roll is 0 and yaw
+ * carries the rotation, just inside the threshold too. */
+static void test_euler_corners(void)
+{
+    vt_rng r = vt_rng_make(28);
+    int bad = 0;
+    for (int n = 0; n < 1000; n++) {
+        vsr_euler e = { (float)vt_rng_uniform(&r, -PI, PI), (float)vt_rng_uniform(&r, -PI / 2, PI / 2), (float)vt_rng_uniform(&r, -PI, PI) };
+        if (!(vsr_quat_from_euler(e).w >= 0.0f)) bad++;
+    }
+    VT_CHECK(bad == 0);
+    const float bads[3] = { NAN, INFINITY, 0.0f };
+    for (int i = 0; i < 3; i++) {
+        vsr_quat u = i == 2 ? vsr_quat_make(0, 0, 0, 0) : vsr_quat_make(0.5f, bads[i], 0.5f, 0.5f);
+        vsr_euler e = vsr_quat_to_euler(u);
+        if (e.roll != 0 || e.pitch != 0 || e.yaw != 0) bad++;
+    }
+    VT_CHECK(bad == 0);
+    /* pitch near +pi/2, yaw - roll = -2 atan(0.6 / 0.8): u = (w, 0.3, y, -0.3)
+     * with w - y = 2 ulp, so hab / hcd = 6.6e-8 (x + z = 0 exactly) */
+    float w = 0.64031243f, y = nextafterf(nextafterf(w, 0.0f), 0.0f);
+    vsr_quat u = vsr_quat_make(w, 0.3f, y, -0.3f);
+    vsr_quat n = vsr_quat_normalize(u);
+    float hab = hypotf(n.w - n.y, n.x + n.z), hcd = hypotf(n.y + n.w, n.z - n.x);
+    VT_CHECK(hab > 0.5e-7f * hcd && hab <= 1e-7f * hcd);       /* the case exists */
+    vsr_euler e = vsr_quat_to_euler(u);
+    VT_CHECK(e.roll == 0.0f && fabsf(e.pitch - (float)(PI / 2)) < 3e-7f);
+    VT_NEAR(e.yaw, -2.0 * atan2(0.6, 2.0 * 0.64031243), 1e-6);
+}
+
+/* from_two_vectors: a zero or non-finite vector on either side gives the
+ * identity; components far apart in magnitude (1e-30 and 3e37) are rescaled
+ * by the largest, whichever axis it is on. */
+static void test_two_vectors_corners(void)
+{
+    vsr_vec3 v = vsr_vec3_make(1, 2, 3), zero = vsr_vec3_make(0, 0, 0);
+    vsr_vec3 nan = vsr_vec3_make(NAN, 0, 1), inf = vsr_vec3_make(0, INFINITY, 1);
+    const vsr_vec3 *from[4] = { &v, &nan, &v, &v }, *to[4] = { &zero, &v, &nan, &inf };
+    int bad = 0;
+    for (int i = 0; i < 4; i++) {
+        vsr_quat q = vsr_quat_from_two_vectors(*from[i], *to[i]);
+        if (!(q.w == 1.0f && q.x == 0 && q.y == 0 && q.z == 0)) bad++;
+    }
+    VT_CHECK(bad == 0);
+    double worst = 0;
+    for (int axis = 0; axis < 3; axis++) {
+        float c[3] = { 1e-30f, 1e-30f, 1e-30f }, d[3] = { -2e36f, 1e-30f, 5e-31f };
+        c[axis] = 3e37f;
+        vsr_vec3 f = vsr_vec3_make(c[0], c[1], c[2]), t = vsr_vec3_make(d[axis], d[(axis + 1) % 3], d[(axis + 2) % 3]);
+        vsr_quat q = vsr_quat_from_two_vectors(f, t);
+        rv fd = rv_of(f), td = rv_of(t);
+        double nf = rv_norm(fd), nt = rv_norm(td);
+        rv fu = { fd.x / nf, fd.y / nf, fd.z / nf }, tu = { td.x / nt, td.y / nt, td.z / nt };
+        double e = vdist(vsr_quat_rotate(q, rv_to_f(fu)), tu);
+        if (!(e <= worst)) worst = e;
+    }
+    VT_LE(worst, 4 * EPS);
+}
+
 void suite_rotation(void)
 {
     test_rotate();
@@ -481,4 +618,8 @@ void suite_rotation(void)
     test_rotvec();
     test_euler();
     test_two_vectors();
+    test_rotvec_corners();
+    test_euler_corners();
+    test_two_vectors_corners();
+    test_dcm_corners();
 }
