@@ -1,13 +1,14 @@
 # Mutation testing: how many small faults in src/*.c the host unit suite
-# detects (tests/mutate.py). Not part of `make test` (about 20 minutes for all
+# detects (tests/mutate.py). Not part of `make test` (10 to 20 minutes for all
 # mutants on two cores); the unmutated suite must pass first.
 #
 #   make mutate                          every mutant of every src/*.c
 #   make mutate MUTATE_FILES=src/node.c  some files only
 #   make mutate MUTATE_MAX=300 MUTATE_SEED=7   a fixed-seed sample
 #
-# Writes build/mutate/report.md (the score per file and every survivor) and
-# build/mutate/results.tsv (every mutant and its outcome).
+# Writes build/mutate/report.md (the score per file and every survivor, those
+# triaged in tests/mutate_equivalent.txt apart) and build/mutate/results.tsv
+# (every mutant and its outcome). Open survivors are gaps to close or triage.
 
 MUTATE_FILES ?=
 MUTATE_MAX   ?=

@@ -14,8 +14,9 @@ and library objects, and the suite runs with a timeout. Outcomes:
   stillborn  the mutant did not compile (-Werror): not counted
 
 Score = (killed + timeout) / (killed + timeout + survived). The tracked files
-are never modified. Survivors listed in tests/mutate_equivalent.txt (triaged
-as unable to change behaviour) are reported apart from the open ones.
+are never modified. Survivors listed in tests/mutate_equivalent.txt (triaged:
+equivalent, rounding-only, caught by the sanitizer build, ...) are reported
+apart from the open ones.
 
   python3 tests/mutate.py [FILE...] [--max N] [--seed S] [--jobs J] [--list]
                           [--survivors-of build/mutate/results.tsv]
@@ -480,18 +481,22 @@ def last_line(stdout):
 
 # ---- reporting -------------------------------------------------------------
 
+EQUIVALENT_HEAD = re.compile(r"^(\S+?\.c)(?::\d+)?: (.+)$")
+
+
 def load_equivalents():
-    """Triaged equivalent mutants: (file, original, mutated) -> reason, from
-    blocks of four lines: "file: reason", "- original", "+ mutated", blank."""
+    """Triaged equivalent mutants, (file, original, mutated) -> reason, from
+    blocks of three lines, "file:line: reason", "- original", "+ mutated",
+    separated by blank lines ('#' lines are comments; the line number is a
+    hint for the reader, the two code lines are the key)."""
     known = {}
     if not EQUIVALENT_FILE.exists():
         return known
-    blocks = EQUIVALENT_FILE.read_text().split("\n\n")
-    for block in blocks:
+    for block in EQUIVALENT_FILE.read_text().split("\n\n"):
         lines = [l for l in block.split("\n") if l and not l.startswith("#")]
-        if len(lines) == 3 and lines[1].startswith("- ") and lines[2].startswith("+ "):
-            file, _, reason = lines[0].partition(": ")
-            known[(file, lines[1][2:].strip(), lines[2][2:].strip())] = reason
+        head = EQUIVALENT_HEAD.match(lines[0]) if len(lines) == 3 else None
+        if head and lines[1].startswith("- ") and lines[2].startswith("+ "):
+            known[(head.group(1), lines[1][2:].strip(), lines[2][2:].strip())] = head.group(2)
     return known
 
 
@@ -500,14 +505,16 @@ def tally(results):
     table = {}
     for r in results:
         for key in (r.mutant.file, "total"):
-            row = table.setdefault(key, dict.fromkeys(OUTCOMES + ("equivalent",), 0))
+            row = table.setdefault(key, dict.fromkeys(OUTCOMES + ("triaged",), 0))
             row[r.outcome] += 1
     return table
 
 
-def score(row):
+def score(row, open_only=False):
+    """killed / (killed + survived), timeouts counted as killed; open_only:
+    leaving out the triaged survivors."""
     detected = row["killed"] + row["timeout"]
-    counted = detected + row["survived"]
+    counted = detected + row["survived"] - (row["triaged"] if open_only else 0)
     return 100.0 * detected / counted if counted else float("nan")
 
 
@@ -516,20 +523,20 @@ def summary_table(results, known):
     for r in results:
         if r.outcome == "survived" and r.mutant.key in known:
             for key in (r.mutant.file, "total"):
-                table[key]["equivalent"] += 1
-    head = "| file | mutants | killed | timeout | survived | (equivalent) | stillborn | score |"
-    rows = [head, "|---|---:|---:|---:|---:|---:|---:|---:|"]
+                table[key]["triaged"] += 1
+    head = "| file | mutants | killed | timeout | survived | (triaged) | stillborn | score | score without triaged |"
+    rows = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for key in sorted(k for k in table if k != "total") + ["total"]:
         row = table[key]
         n = sum(row[o] for o in OUTCOMES)
         rows.append(f"| {key} | {n} | {row['killed']} | {row['timeout']} | {row['survived']} | "
-                    f"{row['equivalent']} | {row['stillborn']} | {score(row):.1f}% |")
+                    f"{row['triaged']} | {row['stillborn']} | {score(row):.1f}% | {score(row, True):.1f}% |")
     return "\n".join(rows)
 
 
 def survivor_entry(r, reason):
     m = r.mutant
-    tags = [m.op] + (["identical object code"] if r.same_object else []) + ([f"equivalent: {reason}"] if reason else [])
+    tags = [m.op] + (["identical object code"] if r.same_object else []) + ([reason] if reason else [])
     return f"- `{m.file}:{m.line}` ({'; '.join(tags)})\n  ```\n  - {m.original.strip()}\n  + {m.mutated.strip()}\n  ```"
 
 
@@ -538,12 +545,14 @@ def write_report(path, results, known, header):
     open_ = [r for r in survivors if r.mutant.key not in known]
     triaged = [r for r in survivors if r.mutant.key in known]
     parts = ["# Mutation testing report", "", header, "", summary_table(results, known), "",
-             "Score = (killed + timeout) / (killed + timeout + survived); stillborn mutants "
-             "(not compiling) are not counted. `(equivalent)`: survivors triaged in "
-             "tests/mutate_equivalent.txt as unable to change behaviour.", "",
+             "Score = (killed + timeout) / (killed + timeout + survived); the last column leaves "
+             "the triaged survivors out of the denominator. Stillborn mutants "
+             "(not compiling) are not counted. `(triaged)`: survivors of `survived` listed in "
+             "tests/mutate_equivalent.txt as no gap in the tests (equivalent, rounding only, "
+             "caught by make test-unit-san, ...).", "",
              f"## Open survivors ({len(open_)})", ""]
     parts += [survivor_entry(r, None) for r in open_]
-    parts += ["", f"## Survivors triaged as equivalent ({len(triaged)})", ""]
+    parts += ["", f"## Survivors triaged in tests/mutate_equivalent.txt ({len(triaged)})", ""]
     parts += [survivor_entry(r, known[r.mutant.key]) for r in triaged]
     path.write_text("\n".join(parts) + "\n")
 
@@ -568,6 +577,7 @@ def parse_args():
     p.add_argument("--timeout", type=float, default=None, help="seconds per run (default: 20 x the unmutated run, >= 5)")
     p.add_argument("--survivors-of", metavar="TSV", help="only the mutants that survived in this earlier results.tsv")
     p.add_argument("--list", action="store_true", help="list the mutants and stop")
+    p.add_argument("--from-results", metavar="TSV", help="rewrite the report from an earlier results.tsv, running nothing")
     p.add_argument("--build", default="build", help="the build directory (default build)")
     p.add_argument("--cc", default=None, help="compiler (default: the Makefile's HOST_CC)")
     p.add_argument("--lib-flags", default=None, help="library flags (default: LIB_FLAGS OPT CPPFLAGS)")
@@ -610,8 +620,32 @@ def run_all(builder, mutants, jobs, verbose):
     return results
 
 
+def results_from(tsv):
+    """The results of an earlier run, from its results.tsv."""
+    results = []
+    with open(tsv) as f:
+        next(f)
+        for row in f:
+            file, line, op, outcome, same, original, mutated = row.rstrip("\n").split("\t")
+            results.append(Result(Mutant(file, int(line), 0, op, original, mutated), outcome, same == "1"))
+    return results
+
+
+def report_only(args):
+    """--from-results: the table and report.md of an earlier run, with the current triage."""
+    results = results_from(args.from_results)
+    known = load_equivalents()
+    out = ROOT / args.build / "mutate"
+    out.mkdir(parents=True, exist_ok=True)
+    write_report(out / "report.md", results, known, f"{len(results)} mutants, from {args.from_results}.")
+    print(summary_table(results, known))
+    return 0
+
+
 def main():
     args = parse_args()
+    if args.from_results:
+        return report_only(args)
     everything = [m for p in source_files(args.files) for m in mutants_of_file(p)]
     if args.survivors_of:
         keys = survivors_of(args.survivors_of)
