@@ -161,9 +161,11 @@ static void test_interp_seed_phi(void)
     }
     VT_CHECK(wrong == 0);
     VT_CHECK(rq_dist_sign(vsr_quat_interp_seed(u10, u20, -0.5f), rq_of(u10)) < 2 * EPS);
-    /* U20 = -U10: U21 = -1 has no direction; U10 itself, unit (not cos(phi) U10) */
-    vsr_quat x = vsr_quat_interp_seed(u10, vsr_quat_scale(u10, -1.0f), 1.0f);
-    VT_CHECK(x.w == u10.w && x.x == u10.x && x.y == u10.y && x.z == u10.z);
+    /* U20 = -U10: U21 = -1 has no direction; U10 itself, unit (not cos(phi) U10).
+     * Components +-1/2: U21 is exactly -1, with or without FMA contraction. */
+    vsr_quat h = vsr_quat_make(0.5f, -0.5f, 0.5f, 0.5f);
+    vsr_quat x = vsr_quat_interp_seed(h, vsr_quat_scale(h, -1.0f), 1.0f);
+    VT_CHECK(x.w == h.w && x.x == h.x && x.y == h.y && x.z == h.z);
 }
 
 void suite_interp(void)

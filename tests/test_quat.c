@@ -285,8 +285,8 @@ static void test_mutation_corners(void)
         if (!isnan(vsr_quat_norm_scaled(c[0], c[1], c[2], c[3]))) bad++;
     }
     VT_CHECK(bad == 0);
-    vsr_quat p = Q(0.3f, 1, -2, 0.5f);
-    VT_CHECK(vsr_quat_parallel(p, vsr_quat_scale(p, 4.0f), 0.0f));
+    vsr_quat p = Q(0.3f, 0, -2, 0);                    /* on an axis: the cross product is exactly 0, FMA or not */
+    VT_CHECK(vsr_quat_parallel(p, Q(-1, 0, 8, 0), 0.0f));
     VT_CHECK(vsr_quat_perpendicular(Q(1, 1, 0, 0), Q(-1, 0, 0, 3), 0.0f));
     /* a zero vector part is parallel and perpendicular to everything (quat.h), whatever tol */
     VT_CHECK(vsr_quat_parallel(Q(1, 0, 0, 0), p, -1.0f) && vsr_quat_perpendicular(p, Q(2, 0, 0, 0), -1.0f));
