@@ -27,7 +27,9 @@
 typedef enum {
     VSR_NODE_VALID    = 0,   /* healthy input, attitude propagated */
     VSR_NODE_DEGRADED = 1,   /* propagated, but a gap was bridged, a value clipped or a
-                                sensor-invalid sample skipped within the last healthy_n samples */
+                                sensor-invalid sample skipped, and healthy_n healthy samples
+                                have not passed since that or since INVALID ended, whichever
+                                is later (INVALID counts down first: up to 2 healthy_n) */
     VSR_NODE_INVALID  = 2    /* start-up, long gap, stale input, resync, a step the
                                 integrator refused (att_rejected) or a numeric fault
                                 within the last healthy_n samples: do not trust */
