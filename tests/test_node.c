@@ -116,6 +116,16 @@ static vsr_imu_sample send(sensor *se, vsr_vec3 w_b, uint32_t dt_us)
     return s;
 }
 
+/* healthy_n - 1 more healthy samples at w_b each keep status st, and the next
+ * one is VALID: st cleared exactly after the default healthy_n = 20. */
+static bool clears_after_healthy_n(sensor *se, vsr_vec3 w_b, vsr_node_status st)
+{
+    int bad = 0;
+    for (int k = 0; k < 19; k++) { send(se, w_b, 1000u); if (LAST.status != st) bad++; }
+    send(se, w_b, 1000u);
+    return bad == 0 && LAST.status == VSR_NODE_VALID;
+}
+
 /* A rate that is an exact multiple of the gyro LSB, so the wire carries it exactly. */
 static vsr_vec3 exact_rate(int nx, int ny, int nz)
 {
@@ -231,7 +241,6 @@ static void gaps(void)
         reset(&c);
         sensor se = sensor_make(kd, 50000u, 7);
         vsr_vec3 w = exact_rate(300, 200, -100);
-        int bad = 0;
         uint64_t t0 = 0;
         for (int k = 0; k < 40; k++) { vsr_imu_sample s = send(&se, w, 1000u); if (k == 0) t0 = s.time_us; }
         VT_CHECK(LAST.status == VSR_NODE_VALID);
@@ -246,9 +255,7 @@ static void gaps(void)
         double T = (double)(s.time_us - t0) * 1e-6;
         rq truth = kind ? truth_fd(c.q0_nb, LAST.sample.dtheta_b, 43.0) : truth_const(c.q0_nb, w, T);
         VT_LE(rq_angle_between(truth, rq_of(LAST.q_nb)), 1e-5);
-        for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_DEGRADED) bad++; }
-        send(&se, w, 1000u);
-        VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
+        VT_CHECK(clears_after_healthy_n(&se, w, VSR_NODE_DEGRADED));
 
         /* Fifty missing: a long gap, not integrated across (classic), INVALID
          * until healthy_n healthy samples. */
@@ -259,10 +266,7 @@ static void gaps(void)
         VT_CHECK(LAST.status == VSR_NODE_INVALID);
         if (!kind) VT_CHECK(!LAST.integrated && same_q(before, LAST.q_nb));
         else VT_LE(vsr_quat_angle_between(before, LAST.q_nb), 1.1 * 0.001 * rv_norm(rv_of(w)));  /* its own increment */
-        bad = 0;
-        for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_INVALID) bad++; }
-        send(&se, w, 1000u);
-        VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
+        VT_CHECK(clears_after_healthy_n(&se, w, VSR_NODE_INVALID));
         /* The long gap lost exactly its own rotation, nothing else: the attitude
          * equals truth propagated over every interval except the gap. */
         double Tg = kind ? 50.0 : 0.051;   /* classic: the 51 ms interval is skipped */
@@ -1503,10 +1507,7 @@ static void att_rejected_counted(void)
     VT_CHECK(same_q(q, LAST.q_nb));
     send(&se, huge, 1000u);
     VT_CHECK(h->att_rejected == 2);
-    int bad = 0;
-    for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_INVALID) bad++; }
-    send(&se, w, 1000u);
-    VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
+    VT_CHECK(clears_after_healthy_n(&se, w, VSR_NODE_INVALID));
 }
 
 /* A clipped gyro: DEGRADED for healthy_n samples after it. */
@@ -1517,10 +1518,7 @@ static void clipped_degrades(void)
     for (int k = 0; k < 30; k++) send(&se, w, 1000u);
     send(&se, v3(40.0f, 0.0f, 0.0f), 1000u);
     VT_CHECK(LAST.status == VSR_NODE_DEGRADED && vsr_node_get_health(&N)->samples_clipped == 1);
-    int bad = 0;
-    for (int k = 0; k < 19; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_DEGRADED) bad++; }
-    send(&se, w, 1000u);
-    VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
+    VT_CHECK(clears_after_healthy_n(&se, w, VSR_NODE_DEGRADED));
 }
 
 /* A non-finite or non-unit attitude out of the integrator (not expected:
