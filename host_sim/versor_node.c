@@ -50,16 +50,8 @@ static void die(const char *fmt, const char *a)
     exit(2);
 }
 
-/* A 64-bit total of one of the library's 32-bit counters, which wrap after
- * 2^32: widen() adds what the counter grew since the last look (mod 2^32). */
-typedef struct { uint64_t total; uint32_t last; } wide32;
-
-static int64_t widen(wide32 *w, uint32_t now)
-{
-    w->total += (uint32_t)(now - w->last);
-    w->last = now;
-    return (int64_t)w->total;
-}
+/* How much a library u32 counter grew since it was last seen (mod 2^32). */
+static uint32_t grew(uint32_t now, uint32_t seen) { return now - seen; }
 
 typedef struct {
     uint64_t socket_frames;     /* frames read from the socket */
@@ -70,10 +62,8 @@ typedef struct {
     uint64_t att_pub_fail, imu_pub_fail, health_pub;
     uint64_t recv_calls, read_errors;
     uint64_t first_in_ns, last_out_ns; /* monotonic: first frame read, last record out */
-    struct {                    /* 64-bit totals of the library counters published */
-        wide32 used, crc, len, unknown, format, err, rtr, counter, dup, inc_frames, inc_samples,
-               jumps, backwards, ok, dup_samples, invalid, lost, bridged, invalid_periods;
-    } w;
+    vsr_tel_health_rec total;   /* 64-bit totals of the library's u32 counters published */
+    vsr_node_health seen;       /* the library counters when they were last added to total */
 } node_stats;
 
 static uint64_t mono_ns(void)
@@ -83,35 +73,44 @@ static uint64_t mono_ns(void)
     return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
-/* The VERSOR_HEALTH record. Called after every batch of frames (at most BATCH,
- * each adding a few counts at most), so no library counter can wrap unseen: the
- * totals, as frames_received (64-bit), keep the frame account closed past 2^32. */
+/* Adds what each library counter grew since the last call to st->total.
+ * Called after every batch of frames (at most BATCH, each adding a few counts
+ * at most), so no u32 counter can wrap unseen: the totals, as frames_received
+ * (64-bit), keep the frame account closed past 2^32 frames. */
+static void widen_counters(const vsr_node *node, node_stats *st)
+{
+    const vsr_node_health *h = vsr_node_get_health(node), *p = &st->seen;
+    const vsr_can_asm_stats *c = &h->can, *pc = &p->can;
+    vsr_tel_health_rec *t = &st->total;
+    t->frames_used += grew(c->frames_used, pc->frames_used);
+    t->rx_bad_crc += grew(c->bad_crc, pc->bad_crc);
+    t->rx_bad_length += grew(c->bad_len, pc->bad_len);
+    t->rx_unknown_id += grew(c->unknown_id, pc->unknown_id);
+    t->rx_wrong_format += grew(c->wrong_format, pc->wrong_format);
+    t->rx_error_frames += grew(c->err_frames, pc->err_frames);
+    t->rx_remote_frames += grew(c->rtr_frames, pc->rtr_frames);
+    t->rx_bad_counter += grew(c->bad_counter, pc->bad_counter);
+    t->rx_duplicate += grew(c->duplicates, pc->duplicates);
+    t->rx_incomplete_frames += grew(c->incomplete_frames, pc->incomplete_frames);
+    t->rx_incomplete += grew(c->incomplete_samples, pc->incomplete_samples);
+    t->rx_counter_jump += grew(c->counter_jumps, pc->counter_jumps);
+    t->rx_time_backwards += grew(h->time_backwards, p->time_backwards);
+    t->samples_ok += grew(h->samples_ok, p->samples_ok);
+    t->samples_duplicate += grew(h->dup_samples, p->dup_samples);
+    t->samples_invalid += grew(h->samples_invalid, p->samples_invalid);
+    t->samples_lost += grew(h->samples_lost, p->samples_lost);
+    t->gaps_bridged += grew(h->gaps_bridged, p->gaps_bridged);
+    t->invalid_periods += grew(h->invalid_periods, p->invalid_periods);
+    st->seen = *h;
+}
+
+/* The VERSOR_HEALTH record: the widened totals, and what is not a library total. */
 static void fill_health(const vsr_node *node, node_stats *st, vsr_tel_health_rec *r)
 {
-    const vsr_node_health *h = vsr_node_get_health(node);
-    const vsr_can_asm_stats *c = &h->can;
-    memset(r, 0, sizeof *r);
+    widen_counters(node, st);
+    *r = st->total;
     r->frames_received = (int64_t)st->socket_frames;   /* each one pushed: can.frames_rx, widened */
-    r->frames_used = widen(&st->w.used, c->frames_used);
-    r->frames_pending = c->frames_pending;              /* a gauge */
-    r->rx_bad_crc = widen(&st->w.crc, c->bad_crc);
-    r->rx_bad_length = widen(&st->w.len, c->bad_len);
-    r->rx_unknown_id = widen(&st->w.unknown, c->unknown_id);
-    r->rx_wrong_format = widen(&st->w.format, c->wrong_format);
-    r->rx_error_frames = widen(&st->w.err, c->err_frames);
-    r->rx_remote_frames = widen(&st->w.rtr, c->rtr_frames);
-    r->rx_bad_counter = widen(&st->w.counter, c->bad_counter);
-    r->rx_duplicate = widen(&st->w.dup, c->duplicates);
-    r->rx_incomplete_frames = widen(&st->w.inc_frames, c->incomplete_frames);
-    r->rx_incomplete = widen(&st->w.inc_samples, c->incomplete_samples);
-    r->rx_counter_jump = widen(&st->w.jumps, c->counter_jumps);
-    r->rx_time_backwards = widen(&st->w.backwards, h->time_backwards);
-    r->samples_ok = widen(&st->w.ok, h->samples_ok);
-    r->samples_duplicate = widen(&st->w.dup_samples, h->dup_samples);
-    r->samples_invalid = widen(&st->w.invalid, h->samples_invalid);
-    r->samples_lost = widen(&st->w.lost, h->samples_lost);
-    r->gaps_bridged = widen(&st->w.bridged, h->gaps_bridged);
-    r->invalid_periods = widen(&st->w.invalid_periods, h->invalid_periods);
+    r->frames_pending = vsr_node_get_health(node)->can.frames_pending;   /* a gauge */
     r->kernel_drops = (int64_t)st->kernel_drops;
     r->worst_latency_us = (int64_t)st->lat_worst_us;
     r->mean_latency_us = st->lat_n ? (int64_t)(st->lat_sum_us / st->lat_n) : 0;
@@ -227,8 +226,7 @@ static void handle_batch(node_ctx *x)
         for (size_t j = 0; j < k; j++) output_record(x);
         while (vsr_node_outputs_ready(x->node)) output_record(x);
     }
-    vsr_tel_health_rec r;
-    fill_health(x->node, st, &r);   /* widens the library counters, see fill_health */
+    widen_counters(x->node, st);
 }
 
 static int parse_q(const char *s, vsr_quat *q)

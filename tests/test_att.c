@@ -270,6 +270,24 @@ static void test_constant_rate(void)
     VT_LE(maxdev, 1e-6);
 }
 
+/* One RK4 step in double over [t, t + T] of dq/dt = ½ q (x) (0, a + b t). */
+static rq rk4_step_linear(rq q, rv a, rv b, double t, double T)
+{
+    rq k[4];
+    double ts[4] = { t, t + T / 2, t + T / 2, t + T }, cs[4] = { 0, 0.5, 0.5, 1 };
+    for (int j = 0; j < 4; j++) {
+        rq qj = q;
+        if (j) { qj.w += cs[j] * T * k[j - 1].w; qj.x += cs[j] * T * k[j - 1].x; qj.y += cs[j] * T * k[j - 1].y; qj.z += cs[j] * T * k[j - 1].z; }
+        rq w = { 0, a.x + b.x * ts[j], a.y + b.y * ts[j], a.z + b.z * ts[j] };
+        k[j] = rq_scale(rq_mul(qj, w), 0.5);
+    }
+    q.w += T / 6 * (k[0].w + 2 * k[1].w + 2 * k[2].w + k[3].w);
+    q.x += T / 6 * (k[0].x + 2 * k[1].x + 2 * k[2].x + k[3].x);
+    q.y += T / 6 * (k[0].y + 2 * k[1].y + 2 * k[2].y + k[3].y);
+    q.z += T / 6 * (k[0].z + 2 * k[1].z + 2 * k[2].z + k[3].z);
+    return q;
+}
+
 #define PRE_ROLL 1e-6
 
 /* Orders: rate linear in time (non-commuting), error at T = 2 s against a
@@ -279,21 +297,7 @@ static rq ref_linear(rq q, rv a, rv b, double T)
 {
     const int steps = 1000;                  /* error ~(|w| h)^4 ~ 1e-10, far below the measured ones */
     double h = (T + PRE_ROLL) / steps;
-    for (int i = 0; i < steps; i++) {
-        double t = i * h - PRE_ROLL;
-        rq k[4];
-        double ts[4] = { t, t + h / 2, t + h / 2, t + h }, cs[4] = { 0, 0.5, 0.5, 1 };
-        for (int j = 0; j < 4; j++) {
-            rq qj = q;
-            if (j) { qj.w += cs[j] * h * k[j - 1].w; qj.x += cs[j] * h * k[j - 1].x; qj.y += cs[j] * h * k[j - 1].y; qj.z += cs[j] * h * k[j - 1].z; }
-            rq w = { 0, a.x + b.x * ts[j], a.y + b.y * ts[j], a.z + b.z * ts[j] };
-            k[j] = rq_scale(rq_mul(qj, w), 0.5);
-        }
-        q.w += h / 6 * (k[0].w + 2 * k[1].w + 2 * k[2].w + k[3].w);
-        q.x += h / 6 * (k[0].x + 2 * k[1].x + 2 * k[2].x + k[3].x);
-        q.y += h / 6 * (k[0].y + 2 * k[1].y + 2 * k[2].y + k[3].y);
-        q.z += h / 6 * (k[0].z + 2 * k[1].z + 2 * k[2].z + k[3].z);
-    }
+    for (int i = 0; i < steps; i++) q = rk4_step_linear(q, a, b, i * h - PRE_ROLL, h);
     return rq_normalize(q);
 }
 
@@ -862,7 +866,6 @@ static void test_weights_fallback(void)
 }
 
 
-
 /* Constant rates (random axes, ~2 rad/s), rate input, 1e5 samples (~200
  * rad): EXACT, CONING2 and CONING3 carry the rounding of each increment
  * (the low parts of phi and of Q(phi) - 1) instead of repeating it. */
@@ -888,23 +891,6 @@ static void test_constant_rates_compensated(void)
     VT_LE(worst, 2e-6);
 }
 
-/* One RK4 step in double over [t, t + T] of dq/dt = ½ q (x) (0, a + b t). */
-static rq rk4_step_linear(rq q, rv a, rv b, double t, double T)
-{
-    rq k[4];
-    double ts[4] = { t, t + T / 2, t + T / 2, t + T }, cs[4] = { 0, 0.5, 0.5, 1 };
-    for (int j = 0; j < 4; j++) {
-        rq qj = q;
-        if (j) { qj.w += cs[j] * T * k[j - 1].w; qj.x += cs[j] * T * k[j - 1].x; qj.y += cs[j] * T * k[j - 1].y; qj.z += cs[j] * T * k[j - 1].z; }
-        rq w = { 0, a.x + b.x * ts[j], a.y + b.y * ts[j], a.z + b.z * ts[j] };
-        k[j] = rq_scale(rq_mul(qj, w), 0.5);
-    }
-    q.w += T / 6 * (k[0].w + 2 * k[1].w + 2 * k[2].w + k[3].w);
-    q.x += T / 6 * (k[0].x + 2 * k[1].x + 2 * k[2].x + k[3].x);
-    q.y += T / 6 * (k[0].y + 2 * k[1].y + 2 * k[2].y + k[3].y);
-    q.z += T / 6 * (k[0].z + 2 * k[1].z + 2 * k[2].z + k[3].z);
-    return q;
-}
 
 /* The increment of a + b t over [t0, t1]. */
 static vsr_vec3 lin_increment(rv a, rv b, double t0, double t1)
