@@ -160,10 +160,54 @@ mca_rows() {
 
 # ---- compiler flags: static code of a few routines under each flag set ----
 # $D/flags/<n>.flags holds the flags, $D/flags/<n>.dis objdump of quat.o + rotate.o.
+# ---- hand-ordered routines: the assembly against gcc's C, both static code ----
+# $D/asm/asm.dis and c.dis: objdump of rotate.o + dcm.o with and without -DVSR_NO_ASM.
+asm_table() {
+  [ -f "$D/asm/asm.dis" ] || return 0
+  local v fn f n c
+  for v in asm c; do
+    for fn in vsr_quat_rotate vsr_quat_rotate_inv vsr_quat_to_mat3; do
+      f="$D/asm/$v.$fn.s"
+      gawk -v fn="$fn" '
+        $0 == "" { p = 0 }
+        $0 ~ ("^[0-9a-f]+ <" fn ">:$") { p = 1; next }
+        p && /^ +[0-9a-f]+:\t/ {
+          t = $0; sub(/^ +[0-9a-f]+:\t/, "", t)
+          if (t ~ /\tnop$/ || t == "nop") next
+          if (t ~ /^vmov(\.f32)?\t[sd][0-9]+, #[0-9]+\t@/) { k = split(t, w, " "); m = w[k]; sub(/#[0-9]+\t@.*/, "#" m, t) }
+          sub(/\t@.*/, "", t); sub(/ *@.*/, "", t); print "\t" t
+        }' "$D/asm/$v.dis" > "$f"
+      n=$(grep -c . "$f")
+      c=$("$MCA" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$f" 2>/dev/null | gawk '/^Total Cycles/ { print $3 }')
+      printf '%s\t%s\t%s\t%s\n' "$v" "$fn" "$n" "${c:-?}"
+    done
+  done > "$D/asm/table.tsv"
+  echo
+  echo "## Hand-ordered routines (Cortex-M4F, the library's flags, static code of the external copies)"
+  echo
+  echo "| routine | hand-ordered (VSR_ASM_M_FMA): instr / llvm-mca cycles | gcc's C (-DVSR_NO_ASM): instr / llvm-mca cycles |"
+  echo "|---|--:|--:|"
+  gawk -F'\t' '{ k[$2] = 1; v[$1, $2] = $3 " / " $4 } END {
+      n = split("vsr_quat_rotate vsr_quat_rotate_inv vsr_quat_to_mat3", r, " ")
+      for (i = 1; i <= n; i++) printf "| %s | %s | %s |\n", r[i], v["asm", r[i]], v["c", r[i]] }' "$D/asm/table.tsv"
+  cat <<'TXT'
+
+The same formulas, in an order the Cortex-M4 pipeline does not stall on: gcc 12 puts an addition
+or a stack adjustment right after a multiply-add, a one-cycle bubble each time in llvm-mca's model,
+and ends the rotation with three additions that wait on the multiply-adds (the assembly ends it with
+multiply-adds into v instead, one rounding fewer: rotate_err 3.4 -> 1.9 eps on the M4F). to_mat3's
+diagonal shares 1 - 2z^2 between m00 and m11, one instruction fewer than gcc's. The rotation is an inline
+`asm` in rotation.h (gcc allocates its registers; it keeps the unused stack frame around a by-value
+quaternion, the `sub sp`/`add sp` in its count); to_mat3 is a file-scope assembly function in
+src/dcm.c, so it has no frame. The unit tests run both builds on QEMU (`make test-target`,
+`make test-target-m4f-c`).
+TXT
+}
+
 flags_table() {
   [ -d "$D/flags" ] || return 0
   echo
-  echo "## Compiler flags (Cortex-M4F, gcc -std=c99 -O2, static code of the external copies)"
+  echo "## Compiler flags (Cortex-M4F, gcc -std=c99 -O2 -DVSR_NO_ASM: what gcc makes of the C, static code of the external copies)"
   echo
   echo "| flags | quat_mul | quat_rotate | quat_normalize | quat_norm |"
   echo "|---|---|---|---|---|"
@@ -313,3 +357,4 @@ TXT
     printf "| %s | %s | %s | %s | %s | %s | %s |\n", r, text, f1(ins), f1(cyc), worst, ok, note
   }'
 flags_table
+asm_table

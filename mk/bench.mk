@@ -22,7 +22,7 @@ BENCH_FLAGS_contract := -ffp-contract=fast
 BENCH_FLAGS_errno    := -fno-math-errno
 BENCH_FLAGS_both     := -ffp-contract=fast -fno-math-errno
 
-.PHONY: bench bench-deps bench-flags
+.PHONY: bench bench-deps bench-flags bench-asm
 bench-deps:
 	@$(APT) $(BENCH_PKGS)
 
@@ -47,11 +47,23 @@ bench-flags: | bench-deps
 	    errno) f="$(BENCH_FLAGS_errno)";; both) f="$(BENCH_FLAGS_both)";; esac; \
 	  echo "$$f" > $(BENCH)/flags/$$i.flags; : > $(BENCH)/flags/$$i.dis; \
 	  for src in src/quat.c src/rotate.c; do \
-	    $(ARM_CC) $(M4F_ARCH) -std=c99 -O2 $$f $(CPPFLAGS) -c $$src -o $(BENCH)/flags/$$i.o; \
+	    $(ARM_CC) $(M4F_ARCH) -std=c99 -O2 -DVSR_NO_ASM $$f $(CPPFLAGS) -c $$src -o $(BENCH)/flags/$$i.o; \
 	    arm-none-eabi-objdump -d --no-show-raw-insn $(BENCH)/flags/$$i.o >> $(BENCH)/flags/$$i.dis; \
 	  done; i=$$((i + 1)); done
 
-bench: $(BENCH)/host $(BENCH)/bench-m4f.elf $(BENCH)/trace-m4f.elf bench-flags
+# The routines types.h hand-orders for the Cortex-M4F (VSR_ASM_M_FMA), built as
+# the library builds them, with and without -DVSR_NO_ASM: the report models
+# both external copies' straight-line code (the "Hand-ordered" section).
+bench-asm: | bench-deps
+	@mkdir -p $(BENCH)/asm
+	@set -e; for v in asm c; do : > $(BENCH)/asm/$$v.dis; \
+	  for src in src/rotate.c src/dcm.c; do \
+	    $(ARM_CC) $(M4F_ARCH) $(LIB_FLAGS) $(OPT) $(CPPFLAGS) $$([ $$v = c ] && echo -DVSR_NO_ASM) \
+	      -c $$src -o $(BENCH)/asm/$$v.o; \
+	    arm-none-eabi-objdump -d --no-show-raw-insn $(BENCH)/asm/$$v.o >> $(BENCH)/asm/$$v.dis; \
+	  done; done
+
+bench: $(BENCH)/host $(BENCH)/bench-m4f.elf $(BENCH)/trace-m4f.elf bench-flags bench-asm
 	@echo "bench: host (rdtsc)"; $(BENCH)/host > $(BENCH)/host.txt
 	@echo "bench: host under valgrind --tool=callgrind"; rm -rf $(BENCH)/cg; mkdir -p $(BENCH)/cg
 	@valgrind --tool=callgrind --callgrind-out-file=$(BENCH)/cg/cg.out --dump-after=bench_row_done \

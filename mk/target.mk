@@ -103,6 +103,13 @@ M7_MACHINE := mps2-an500
 M33_MACHINE := mps2-an505
 M7_LD      := tests/target/mps2-an386.ld
 M33_LD     := $(BUILD)/target-m33/mps2-an505.ld
+# The M4F once more with VSR_NO_ASM (library, tests and canary): the C that
+# the hand-ordered rotate and to_mat3 (types.h VSR_ASM_M_FMA) replace there,
+# as gcc contracts it into vfma, so that both stay tested on the core.
+M4FC_ARCH    := $(M4F_ARCH)
+M4FC_MACHINE := mps2-an386
+M4FC_LD      := tests/target/mps2-an386.ld
+M4FC_CDEFS   := -DVSR_NO_ASM
 
 $(M33_LD): tests/target/mps2-an386.ld mk/target.mk
 	@mkdir -p $(@D)
@@ -111,24 +118,26 @@ $(M33_LD): tests/target/mps2-an386.ld mk/target.mk
 	@[ $$(grep -c 'ORIGIN = 0x10000000\|ORIGIN = 0x38000000' $@) -eq 2 ] || \
 	  { echo "$@: the MEMORY lines of $< changed; update this rule"; rm -f $@; exit 1; }
 
-# $(1): m7 or m33, $(2): its upper-case variable prefix.
+# $(1): m0plus, m7, m33 or m4f-c, $(2): its upper-case variable prefix
+# (_ARCH, _MACHINE, _LD; _DEFS for the tests and canaries, and the unaligned
+# canary when set; _CDEFS for the library too).
 define TARGET_CPU_RULES
 TGT_$(2)       := $(BUILD)/target-$(1)
 TGT_$(2)_LIB   := $$(patsubst src/%.c,$$(TGT_$(2))/lib/%.o,$$(LIB_SRCS))
 TGT_$(2)_TESTS := $$(patsubst tests/%.c,$$(TGT_$(2))/tests/%.o,$$(TGT_UNIT_SRCS) $$(TGT_SUPPORT))
 $$(TGT_$(2))/lib/%.o: src/%.c $$(wildcard include/versor/*.h) mk/target.mk | arm-deps
 	@mkdir -p $$(@D)
-	$$(ARM_CC) $$($(2)_ARCH) $$(LIB_FLAGS) $$(OPT) $$(TGT_SECTIONS) $$(CPPFLAGS) -c $$< -o $$@
+	$$(ARM_CC) $$($(2)_ARCH) $$(LIB_FLAGS) $$($(2)_CDEFS) $$(OPT) $$(TGT_SECTIONS) $$(CPPFLAGS) -c $$< -o $$@
 $$(TGT_$(2))/tests/%.o: tests/%.c $$(BUILD)/tests/suites.def $$(wildcard tests/*.h tests/target/*.h include/versor/*.h) | arm-deps
 	@mkdir -p $$(@D)
-	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS) $$($(2)_DEFS) $$(OPT) $$(TGT_SECTIONS) -c $$< -o $$@
+	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS) $$($(2)_DEFS) $$($(2)_CDEFS) $$(OPT) $$(TGT_SECTIONS) -c $$< -o $$@
 $$(TGT_$(2))/unit.elf: $$(TGT_$(2)_TESTS) $$(TGT_$(2)_LIB) $$($(2)_LD)
 	$$(ARM_CC) $$($(2)_ARCH) -nostartfiles --specs=nano.specs -u _printf_float -T $$($(2)_LD) -Wl,--gc-sections \
 	  -o $$@ $$(TGT_$(2)_TESTS) $$(TGT_$(2)_LIB) -lm
 $$(TGT_$(2))/canary/fail.elf $$(TGT_$(2))/canary/fault.elf $$(TGT_$(2))/canary/unaligned.elf: $$(CANARY_SRCS) $$(TGT)/canary/suites.def tests/vt.h \
     $$(wildcard tests/target/*.h) $$($(2)_LD) | arm-deps
 	@mkdir -p $$(@D)
-	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS:-I$$(BUILD)/tests=-I$$(TGT)/canary) $$($(2)_DEFS) $$(OPT) \
+	$$(ARM_CC) $$($(2)_ARCH) $$(TEST_CFLAGS:-I$$(BUILD)/tests=-I$$(TGT)/canary) $$($(2)_DEFS) $$($(2)_CDEFS) $$(OPT) \
 	  $$(if $$(findstring fault,$$(@F)),-DCANARY_FAULT) $$(if $$(findstring unaligned,$$(@F)),-DCANARY_UNALIGNED) \
 	  -nostartfiles --specs=nano.specs -u _printf_float \
 	  -T $$($(2)_LD) -o $$@ $$(CANARY_SRCS) -lm
@@ -149,6 +158,7 @@ endef
 $(eval $(call TARGET_CPU_RULES,m0plus,M0PLUS))
 $(eval $(call TARGET_CPU_RULES,m7,M7))
 $(eval $(call TARGET_CPU_RULES,m33,M33))
+$(eval $(call TARGET_CPU_RULES,m4f-c,M4FC))
 
 # The same runner on an emulated RV32IMF (QEMU virt, qemu-system-riscv32): no
 # start-up code of ours, picolibc's hosted crt0 (it enables the FPU and calls
@@ -199,4 +209,4 @@ test-target-rv32imf: $(TGT_RV)/unit.elf $(TGT_RV)/canary/fail.elf | rv-deps
 	tail -n 1 $(TGT_RV)/unit.log; \
 	exit $$status
 
-TEST_TARGETS += test-target test-target-m0plus test-target-m7 test-target-m33 test-target-rv32imf
+TEST_TARGETS += test-target test-target-m4f-c test-target-m0plus test-target-m7 test-target-m33 test-target-rv32imf

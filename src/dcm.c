@@ -11,6 +11,58 @@
  * is taken as converged (rounding in K alone reaches ~1e-6). */
 #define FROM_MAT3_RESIDUAL 4e-6f
 
+#if defined(VSR_ASM_M_FMA) && defined(__ARM_PCS_VFP)
+/* The same 1 - 2(y^2 + z^2) form, hand-ordered for the Cortex-M4F: 3 adds, 4
+ * multiplies, 2 subtracts, 3 copies, then 10 multiply-adds back to back and
+ * the 9 stores. A function of its own in assembly (file-scope asm): gcc gives
+ * any function with a by-value vsr_quat a stack frame it never uses, and a
+ * naked one still spills u there. The hard-float ABI brings u in s0-s3 and
+ * the result's address in r0; s4-s15 are free. The diagonal shares 1 - 2z^2
+ * between m00 and m11: 23 FPU instructions where gcc's 24 stall. */
+__asm__(".pushsection .text.vsr_quat_to_mat3,\"ax\",%progbits\n\t"
+        ".syntax unified\n\t"
+        ".thumb\n\t"
+        ".align 2\n\t"
+        ".global vsr_quat_to_mat3\n\t"
+        ".thumb_func\n\t"
+        ".type vsr_quat_to_mat3, %function\n"
+        "vsr_quat_to_mat3:\n\t"
+        "vadd.f32  s4, s1, s1\n\t"    /* x2 */
+        "vadd.f32  s5, s2, s2\n\t"    /* y2 */
+        "vadd.f32  s6, s3, s3\n\t"    /* z2 */
+        "vmov.f32  s15, #1.0\n\t"
+        "vmul.f32  s12, s3, s6\n\t"   /* z z2 */
+        "vmul.f32  s10, s0, s6\n\t"   /* w z2 */
+        "vmul.f32  s9, s0, s5\n\t"    /* w y2 */
+        "vmul.f32  s14, s0, s4\n\t"   /* w x2 */
+        "vsub.f32  s7, s15, s12\n\t"  /* 1 - z z2 */
+        "vsub.f32  s11, s15, s12\n\t"
+        "vmov.f32  s8, s10\n\t"
+        "vmov.f32  s13, s9\n\t"
+        "vmov.f32  s12, s14\n\t"
+        "vfms.f32  s15, s1, s4\n\t"   /* m22 = 1 - x x2 ... */
+        "vfms.f32  s7, s2, s5\n\t"    /* m00 = 1 - z z2 - y y2 */
+        "vfms.f32  s11, s1, s4\n\t"   /* m11 = 1 - z z2 - x x2 */
+        "vfnms.f32 s8, s1, s5\n\t"    /* m01 = x y2 - w z2 */
+        "vfma.f32  s10, s1, s5\n\t"   /* m10 = x y2 + w z2 */
+        "vfma.f32  s9, s1, s6\n\t"    /* m02 = x z2 + w y2 */
+        "vfnms.f32 s13, s1, s6\n\t"   /* m20 = x z2 - w y2 */
+        "vfnms.f32 s12, s2, s6\n\t"   /* m12 = y z2 - w x2 */
+        "vfma.f32  s14, s2, s6\n\t"   /* m21 = y z2 + w x2 */
+        "vfms.f32  s15, s2, s5\n\t"   /* ... - y y2 */
+        "vstr      s7, [r0]\n\t"
+        "vstr      s8, [r0, #4]\n\t"
+        "vstr      s9, [r0, #8]\n\t"
+        "vstr      s10, [r0, #12]\n\t"
+        "vstr      s11, [r0, #16]\n\t"
+        "vstr      s12, [r0, #20]\n\t"
+        "vstr      s13, [r0, #24]\n\t"
+        "vstr      s14, [r0, #28]\n\t"
+        "vstr      s15, [r0, #32]\n\t"
+        "bx        lr\n\t"
+        ".size vsr_quat_to_mat3, .-vsr_quat_to_mat3\n\t"
+        ".popsection");
+#else
 vsr_mat3 vsr_quat_to_mat3(vsr_quat u)
 {
     /* 1 - 2(y^2 + z^2) form with the doubling folded into the factors: 3 adds,
@@ -23,6 +75,7 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u)
     m.m[2][0] = xz - u.w * y2;  m.m[2][1] = yz + u.w * x2;  m.m[2][2] = 1.0f - u.x * x2 - u.y * y2;
     return m;
 }
+#endif
 
 /* Bar-Itzhack's K + I of M, symmetric: the diagonal kw..kz, the skew parts
  * a, b, c (row w) and the symmetric parts d, e, f. Eigenvalues 4, 0, 0, 0 for

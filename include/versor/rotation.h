@@ -7,20 +7,65 @@
 #include "quat.h"
 #include "vec3.h"
 
+#if defined(VSR_ASM_M_FMA)
+/* v += w_op(w t) + u_v x t in place, t = 2 u_v x v from the doubled u_v
+ * (exact), as 3 adds, 3 multiplies and 15 multiply-adds in an order with
+ * no stall on a Cortex-M4F (each chain's next step 3 instructions later).
+ * w_op "vfma.f32" rotates, "vfms.f32" rotates back. */
+#define VSR_ROTATE_ASM_(w_op, u, v) do {                                        \
+    float x2_, y2_, z2_, tx_, ty_, tz_;                                       \
+    __asm__("vadd.f32 %[x2], %[x], %[x]\n\t"                                   \
+            "vadd.f32 %[y2], %[y], %[y]\n\t"                                   \
+            "vadd.f32 %[z2], %[z], %[z]\n\t"                                   \
+            "vnmul.f32 %[tx], %[z2], %[vy]\n\t"                                \
+            "vnmul.f32 %[ty], %[x2], %[vz]\n\t"                                \
+            "vnmul.f32 %[tz], %[y2], %[vx]\n\t"                                \
+            "vfma.f32 %[tx], %[y2], %[vz]\n\t"                                 \
+            "vfma.f32 %[ty], %[z2], %[vx]\n\t"                                 \
+            "vfma.f32 %[tz], %[x2], %[vy]\n\t"                                 \
+            w_op " %[vx], %[w], %[tx]\n\t"                                     \
+            w_op " %[vy], %[w], %[ty]\n\t"                                     \
+            w_op " %[vz], %[w], %[tz]\n\t"                                     \
+            "vfma.f32 %[vx], %[y], %[tz]\n\t"                                  \
+            "vfma.f32 %[vy], %[z], %[tx]\n\t"                                  \
+            "vfma.f32 %[vz], %[x], %[ty]\n\t"                                  \
+            "vfms.f32 %[vx], %[z], %[ty]\n\t"                                  \
+            "vfms.f32 %[vy], %[x], %[tz]\n\t"                                  \
+            "vfms.f32 %[vz], %[y], %[tx]"                                        \
+            : [vx] "+t"((v).x), [vy] "+t"((v).y), [vz] "+t"((v).z),            \
+              [x2] "=&t"(x2_), [y2] "=&t"(y2_), [z2] "=&t"(z2_),               \
+              [tx] "=&t"(tx_), [ty] "=&t"(ty_), [tz] "=&t"(tz_)                \
+            : [w] "t"((u).w), [x] "t"((u).x), [y] "t"((u).y), [z] "t"((u).z)); \
+} while (0)
+#endif
+
 /* v_a = u v_b u^-1 (seed 3.3), u = q_ab unit. As t = 2 u_v x v,
  * v' = v + w t + u_v x t: 15 multiply-adds. The form assumes |u| = 1: a
  * non-unit u gives v + |u|^2 (R v - v), R the rotation of u / |u| (not
  * R v = u v u^-1, nor u v conj(u) = |u|^2 R v): normalise first. */
 VSR_INLINE vsr_vec3 vsr_quat_rotate(vsr_quat u, vsr_vec3 v)
 {
+#if defined(VSR_ASM_M_FMA)
+    VSR_ROTATE_ASM_("vfma.f32", u, v);
+    return v;
+#else
     vsr_vec3 uv = vsr_quat_ve(u);
     vsr_vec3 t = vsr_vec3_scale(vsr_vec3_cross(uv, v), 2.0f);
     return vsr_vec3_add(vsr_vec3_add(v, vsr_vec3_scale(t, u.w)), vsr_vec3_cross(uv, t));
+#endif
 }
 
-/* v_b = u^-1 v_a u, the inverse rotation, u = q_ab unit. */
+/* v_b = u^-1 v_a u, the inverse rotation, u = q_ab unit: with conj(u),
+ * v - w t + u_v x t for the same t. */
 VSR_INLINE vsr_vec3 vsr_quat_rotate_inv(vsr_quat u, vsr_vec3 v)
-{ return vsr_quat_rotate(vsr_quat_conj(u), v); }
+{
+#if defined(VSR_ASM_M_FMA)
+    VSR_ROTATE_ASM_("vfms.f32", u, v);
+    return v;
+#else
+    return vsr_quat_rotate(vsr_quat_conj(u), v);
+#endif
+}
 
 /* The seed's Q(a) = cos(a/2) + sin(a/2) a_hat (4.3): rotation by |a| about a.
  * Full relative precision from |a| = 1e-38 up (series below 0.3 rad); past a

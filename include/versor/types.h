@@ -40,4 +40,15 @@ typedef struct { float roll, pitch, yaw; } vsr_euler; /* rad, ZYX: Rz(yaw) Ry(pi
 #define VSR_COLD
 #endif
 
+/* Hand-ordered FPU code for the Cortex-M with a single-precision FPU and
+ * fused multiply-add (FPv4-SP: M4F; FPv5: M7, M33, M55), used by
+ * vsr_quat_rotate, vsr_quat_rotate_inv and vsr_quat_to_mat3: the same
+ * operation count as gcc 12 -O2 makes of the C, in an order without its
+ * stalls (README.md "Compiler flags"). Define VSR_NO_ASM to build the C there
+ * too. */
+#if defined(__GNUC__) && !defined(VSR_NO_ASM) && defined(__ARM_ARCH_PROFILE) && \
+    __ARM_ARCH_PROFILE == 'M' && defined(__ARM_FP) && (__ARM_FP & 4) && defined(__ARM_FEATURE_FMA)
+#define VSR_ASM_M_FMA 1
+#endif
+
 #endif
