@@ -72,6 +72,11 @@ const vsr_imu_sample *vsr_can_asm_peek(const vsr_can_asm *a)
     return a->q_count != 0 ? &a->queue[a->q_head] : NULL;
 }
 
+uint64_t vsr_can_asm_peek_rx_us(const vsr_can_asm *a)
+{
+    return a->q_count != 0 ? a->queue_rx_us[a->q_head] : 0u;
+}
+
 bool vsr_can_asm_pop_mag(vsr_can_asm *a, vsr_can_mag *out)
 {
     if (!a->mag_fresh) return false;
@@ -93,9 +98,11 @@ static void remember(vsr_can_asm *a, const vsr_imu_sample *s, uint8_t mask, uint
     a->recent_next = (uint8_t)((i + 1u) % VSR_CAN_ASM_RECENT);
 }
 
-/* A sample leaves: into the queue (dropping the oldest if nobody popped),
- * counted, remembered, and its counter becomes the reference. */
-static void emit(vsr_can_asm *a, const vsr_imu_sample *s, uint8_t mask, unsigned nframes, uint64_t now)
+/* A sample leaves: into the queue (dropping the oldest if nobody popped)
+ * with done_us, the rx time that completed it, counted, remembered, and its
+ * counter becomes the reference. */
+static void emit(vsr_can_asm *a, const vsr_imu_sample *s, uint8_t mask, unsigned nframes,
+                 uint64_t done_us, uint64_t now)
 {
     unsigned m = counter_mod(a);
     if (a->have_emitted) {
@@ -110,7 +117,9 @@ static void emit(vsr_can_asm *a, const vsr_imu_sample *s, uint8_t mask, unsigned
         a->q_count--;
         a->st.queue_overruns++;
     }
-    a->queue[(a->q_head + a->q_count) % VSR_CAN_ASM_QUEUE] = *s;
+    unsigned tail = (a->q_head + a->q_count) % VSR_CAN_ASM_QUEUE;
+    a->queue[tail] = *s;
+    a->queue_rx_us[tail] = done_us;
     a->q_count++;
     a->st.frames_used += nframes;
     a->st.samples_ok++;
@@ -129,7 +138,7 @@ static void give_up(vsr_can_asm *a, vsr_can_slot *s)
 
 static void emit_slot(vsr_can_asm *a, vsr_can_slot *s, uint64_t now)
 {
-    emit(a, &s->s, s->mask, s->nframes, now);
+    emit(a, &s->s, s->mask, s->nframes, s->done_rx_us, now);
     s->used = 0;
 }
 
@@ -311,7 +320,9 @@ static vsr_can_result push_classic(vsr_can_asm *a, const vsr_can_msg *m, uint64_
         s = open_slot(a, m->counter, now);
     }
     /* A TIME frame joining a slot opened by GYRO/ACCEL/MAG frames. */
+    bool was_complete = slot_complete(s);
     slot_add(s, m);
+    if (!was_complete && slot_complete(s)) s->done_rx_us = now;
     return VSR_CAN_OK;
 }
 
@@ -321,7 +332,7 @@ static vsr_can_result push_fd(vsr_can_asm *a, const vsr_can_msg *m, uint64_t now
 {
     int r = find_recent(a, m->fd.counter, now);
     if (r >= 0 && a->recent[r].seq == m->fd.seq) { a->st.duplicates++; return VSR_CAN_E_DUPLICATE; }
-    emit(a, &m->fd, 1u << VSR_CAN_MSG_FD, 1u, now);
+    emit(a, &m->fd, 1u << VSR_CAN_MSG_FD, 1u, now, now);
     return VSR_CAN_OK;
 }
 

@@ -188,7 +188,7 @@ static bool time_after(bool classic, uint64_t a, uint64_t b, uint64_t *d)
 
 /* ---- one sample ------------------------------------------------------- */
 
-static void emit_record(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, uint64_t t, uint32_t seq,
+static void emit_record(vsr_node *n, const vsr_imu_sample *s, uint64_t done_rx, uint64_t t, uint32_t seq,
                         float dt_s, uint16_t bridged, bool integrated)
 {
     if (n->out_count == VSR_NODE_QUEUE) {
@@ -203,7 +203,7 @@ static void emit_record(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, uint6
     o->status = n->h.status;
     o->seq = seq;
     o->sample_time_us = t;
-    o->rx_time_us = rx;
+    o->rx_time_us = done_rx;
     o->dt_s = dt_s;
     o->bridged = bridged;
     o->integrated = integrated;
@@ -326,7 +326,9 @@ static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t
     set_front(n, s);
 }
 
-static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
+/* rx: when the node takes s (the push or poll that released it: liveness);
+ * done: the rx time of the frame that completed it (the record's rx_time_us). */
+static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, uint64_t done)
 {
     bool classic = n->cfg.can.kind == VSR_IMU_RATE;
     n->h.samples_in++;
@@ -355,7 +357,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
         set_front(n, s);
         mark_degraded(n);
         settle_status(n, false);
-        emit_record(n, s, rx, time_unwrap(n, classic, s->time_us), q, 0.0f, 0, false);
+        emit_record(n, s, done, time_unwrap(n, classic, s->time_us), q, 0.0f, 0, false);
         return;
     }
     if (s->clip & VSR_IMU_CLIP_GYRO) n->h.samples_clipped++;
@@ -367,7 +369,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
         n->h.samples_ok++;
         n->rate_last = classic ? s->gyro_b : zero;
         settle_status(n, false);
-        emit_record(n, s, rx, n->t_prev, n->seq_prev, 0.0f, 0, false);
+        emit_record(n, s, done, n->t_prev, n->seq_prev, 0.0f, 0, false);
         return;
     }
 
@@ -409,7 +411,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
         att_restart(n, n->q_good);
         mark_invalid(n);
         n->rate_last = classic ? s->gyro_b : zero;
-        emit_record(n, s, rx, n->t_prev, n->seq_prev, 0.0f, 0, false);
+        emit_record(n, s, done, n->t_prev, n->seq_prev, 0.0f, 0, false);
         return;
     }
 
@@ -476,7 +478,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx)
     }
     n->h.samples_ok++;
     settle_status(n, healthy);
-    emit_record(n, s, rx, n->t_prev, n->seq_prev, dt_s, nb, integrated);
+    emit_record(n, s, done, n->t_prev, n->seq_prev, dt_s, nb, integrated);
 }
 
 /* Moves the assembler's output through the node, each sample read in place. */
@@ -488,7 +490,7 @@ static size_t drain(vsr_node *n, uint64_t rx)
     while ((s = vsr_can_asm_peek(&n->can)) != NULL) {
         uint8_t oc = n->out_count;
         uint32_t ov = n->h.output_overruns;
-        process_sample(n, s, rx);
+        process_sample(n, s, rx, vsr_can_asm_peek_rx_us(&n->can));
         (void)vsr_can_asm_pop(&n->can, NULL);
         made += (size_t)(n->out_count - oc) + (n->h.output_overruns - ov);
     }

@@ -648,7 +648,7 @@ static void asm_peek_drop(void)
     vt_rng r = vt_rng_make(16);
     vsr_can_frame f[4];
     vsr_imu_sample s[2], o;
-    VT_CHECK(vsr_can_asm_peek(&A) == NULL && !vsr_can_asm_pop(&A, NULL));
+    VT_CHECK(vsr_can_asm_peek(&A) == NULL && !vsr_can_asm_pop(&A, NULL) && vsr_can_asm_peek_rx_us(&A) == 0);
     for (uint32_t k = 0; k < 2; k++) {
         s[k] = rate_sample(k, &r);
         vsr_can_encode_classic(&ids, &s[k], f);
@@ -656,15 +656,18 @@ static void asm_peek_drop(void)
     }
     const vsr_imu_sample *p = vsr_can_asm_peek(&A);
     VT_CHECK(p != NULL && same_rate_sample(p, &s[0]) && vsr_can_asm_peek(&A) == p && vsr_can_asm_ready(&A) == 2);
+    VT_CHECK(vsr_can_asm_peek_rx_us(&A) == 2u);            /* its third frame's rx time */
     VT_CHECK(vsr_can_asm_pop(&A, NULL) && vsr_can_asm_ready(&A) == 1);
     p = vsr_can_asm_peek(&A);
-    VT_CHECK(p != NULL && same_rate_sample(p, &s[1]));
+    VT_CHECK(p != NULL && same_rate_sample(p, &s[1]) && vsr_can_asm_peek_rx_us(&A) == 1002u);
     VT_CHECK(vsr_can_asm_pop(&A, &o) && same_rate_sample(&o, &s[1]));
     VT_CHECK(vsr_can_asm_peek(&A) == NULL && !vsr_can_asm_pop(&A, NULL) && !vsr_can_asm_pop(&A, &o));
 }
 
 /* A complete sample held behind a partial one leaves when a later frame's
- * push finds the partial one timed out (no poll needed). */
+ * push finds the partial one timed out (no poll needed), carrying the rx
+ * time of the frame that completed it, not of the one that released it; a
+ * MAG frame joining it while held does not change that time. */
 static void asm_held_released_by_push(void)
 {
     vsr_can_ids ids = vsr_can_ids_default();
@@ -678,12 +681,17 @@ static void asm_held_released_by_push(void)
     for (int i = 0; i < 3; i++) (void)vsr_can_asm_push(&A, &b[i], 200u + (uint64_t)i);
     const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
     VT_CHECK(vsr_can_asm_ready(&A) == 0 && st->frames_pending == 4);   /* 1 held behind 0 */
+    sb.has_mag = true; sb.mag_b = vsr_vec3_make(20.0f, -5.0f, 40.0f); sb.valid |= VSR_IMU_VALID_MAG;
+    VT_CHECK(vsr_can_encode_classic(&ids, &sb, b) == 4);
+    VT_CHECK(vsr_can_asm_push(&A, &b[3], 5000u) == VSR_CAN_OK && st->frames_pending == 5);
     x = a[1]; x.id = 0x123u;                               /* any frame, here foreign */
     VT_CHECK(vsr_can_asm_push(&A, &x, 10100u) == VSR_CAN_E_UNKNOWN_ID);
     VT_CHECK(vsr_can_asm_ready(&A) == 0);                  /* 0 is exactly 10 ms old: kept */
     VT_CHECK(vsr_can_asm_push(&A, &x, 10101u) == VSR_CAN_E_UNKNOWN_ID);
     VT_CHECK(vsr_can_asm_ready(&A) == 1 && st->incomplete_samples == 1 && st->frames_pending == 0);
-    VT_CHECK(vsr_can_asm_pop(&A, &o) && same_rate_sample(&o, &sb) && balanced(st));
+    VT_CHECK(vsr_can_asm_peek_rx_us(&A) == 202u);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && same_rate_sample(&o, &sb) && o.has_mag && balanced(st));
+    VT_CHECK(vsr_can_asm_peek_rx_us(&A) == 0u);
 }
 
 static void asm_fd(void)
@@ -700,6 +708,7 @@ static void asm_fd(void)
         vsr_imu_sample s = delta_sample(k, &r);
         vsr_can_encode_fd(&ids, &s, &f);
         if (vsr_can_asm_push(&A, &f, 200u * k) != VSR_CAN_OK) bad++;
+        if (vsr_can_asm_peek_rx_us(&A) != 200u * k) bad++;
         if (k == 255 && vsr_can_asm_push(&A, &f, 200u * k + 1) != VSR_CAN_E_DUPLICATE) bad++;
         while (vsr_can_asm_pop(&A, &o)) {
             got++;

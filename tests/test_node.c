@@ -1546,7 +1546,8 @@ static void numeric_fault_restarts(void)
 
 /* vsr_node_push_frame and vsr_node_poll return the records they made, also
  * the ones nobody popped; vsr_node_poll gives up a timed-out partial sample
- * and releases the complete one it held back. */
+ * and releases the complete one it held back, whose record keeps the rx
+ * time of the frame that completed it. */
 static void push_poll_return_records(void)
 {
     vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
@@ -1577,6 +1578,7 @@ static void push_poll_return_records(void)
     VT_CHECK(vsr_node_poll(&N, se.rx_us + 10001u) == 1);                        /* a given up, b out */
     drain_out();
     VT_CHECK(LAST.seq == b.seq && vsr_node_get_health(&N)->can.incomplete_samples == 1);
+    VT_CHECK(LAST.rx_time_us == se.rx_us);      /* b's third frame, not the poll that released it */
 }
 
 /* ---- API corners --------------------------------------------------------- */

@@ -294,6 +294,7 @@ typedef struct {
 typedef struct {
     vsr_imu_sample s;
     uint64_t first_rx_us;
+    uint64_t done_rx_us; /* rx time of the frame that completed it */
     uint8_t  mask;       /* bit per vsr_can_msg_type received */
     uint8_t  nframes;
     uint8_t  used;
@@ -305,6 +306,7 @@ typedef struct {
     vsr_can_asm_stats  st;
     vsr_can_slot slot[VSR_CAN_ASM_SLOTS];
     vsr_imu_sample queue[VSR_CAN_ASM_QUEUE];
+    uint64_t queue_rx_us[VSR_CAN_ASM_QUEUE];   /* ... and the rx time that completed each */
     uint8_t  q_head, q_count;
     struct { uint64_t rx_us; uint32_t seq; uint8_t counter, mask, used; } recent[VSR_CAN_ASM_RECENT];
     uint8_t  recent_next;
@@ -336,6 +338,11 @@ bool vsr_can_asm_pop(vsr_can_asm *a, vsr_imu_sample *out);
 /* The oldest completed sample in place, NULL when none: valid until the next
  * call that changes a (the node reads it there instead of copying it out). */
 const vsr_imu_sample *vsr_can_asm_peek(const vsr_can_asm *a);
+/* The rx time (vsr_can_asm_push's rx_time_us) of the frame that completed
+ * the oldest completed sample, 0 when none: for classic frames the last of
+ * its TIME, GYRO and ACCEL frames, even when the sample then waited behind
+ * an older incomplete one until a later push or poll released it. */
+uint64_t vsr_can_asm_peek_rx_us(const vsr_can_asm *a);
 /* Takes the latest late MAG reading (see vsr_can_mag); false when none is new. */
 bool vsr_can_asm_pop_mag(vsr_can_asm *a, vsr_can_mag *out);
 /* The counters. */

@@ -74,7 +74,9 @@ typedef struct {
     uint8_t  status;          /* vsr_node_status */
     uint32_t seq;             /* sample seq, unwrapped (the classic u16 extended to u32) */
     uint64_t sample_time_us;  /* sensor time, unwrapped (classic u32 extended to u64) */
-    uint64_t rx_time_us;      /* host time of the frame that completed the sample */
+    uint64_t rx_time_us;      /* host time of the frame that completed the sample
+                                 (also when the assembler held it behind an older
+                                 incomplete one and a later frame or poll released it) */
     float    dt_s;            /* sensor time integrated for this sample, s (0: none) */
     uint16_t bridged;         /* missing samples bridged just before this one */
     bool     integrated;      /* false: the sample was not used for the attitude
