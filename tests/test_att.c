@@ -868,7 +868,8 @@ static void test_weights_fallback(void)
 
 /* Constant rates (random axes, ~2 rad/s), rate input, 1e5 samples (~200
  * rad): EXACT, CONING2 and CONING3 carry the rounding of each increment
- * (the low parts of phi and of Q(phi) - 1) instead of repeating it. */
+ * (the low parts of phi and of Q(phi) - 1) instead of repeating it; about
+ * one axis, the held increments' low parts too. */
 static void test_constant_rates_compensated(void)
 {
     vt_rng r = vt_rng_make(5);
@@ -889,6 +890,32 @@ static void test_constant_rates_compensated(void)
     }
     vt_measure("constant_rates_1e5_worst", worst, "rad");
     VT_LE(worst, 2e-6);
+    /* About one axis (no coning: the angle is w * sum(dt) exactly) and well
+     * inside the attitude's own rounding, the low part of every held
+     * increment must reach the commit: CONING2 at equal intervals, CONING3
+     * at intervals cycling 1, 1.1, 0.9 ms (its two held increments then have
+     * different low parts). 1e5 samples, 0.3 rad/s: CONING2 4.8e-8 rad on
+     * the x86-64 host, 1.4e-7 with FMA (M4F, RV32IMF), CONING3 1.7e-8 on
+     * both; its held low part left out, CONING2 drifts to 6.4e-7 (7.3e-7 on
+     * the M4F), and CONING3 with one taken twice to 2.4e-7 .. 3.5e-7. */
+    static const float dts[3] = { 1e-3f, 1.1e-3f, 0.9e-3f };
+    double held[2];
+    for (int j = 0; j < 2; j++) {
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_identity(), j ? VSR_ATT_CONING3 : VSR_ATT_CONING2);
+        double T = 0;
+        for (long i = 0; i < n; i++) {
+            float h = j ? dts[i % 3] : dt;
+            vsr_att_add_rate(&s, vsr_vec3_make(0.3f, 0.0f, 0.0f), h);
+            T += (double)h;
+        }
+        rv ph = { (double)0.3f * T, 0.0, 0.0 };
+        held[j] = err_of(rv_to_quat(ph), vsr_att_get(&s));
+    }
+    vt_measure("one_axis_held_low_parts_coning2_1e5", held[0], "rad");
+    vt_measure("one_axis_held_low_parts_coning3_jitter_1e5", held[1], "rad");
+    VT_LE(held[0], 3e-7);
+    VT_LE(held[1], 1e-7);
 }
 
 
