@@ -482,6 +482,23 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
 }
 
 /* Moves the assembler's output through the node, each sample read in place. */
+/* d = s field by field: gcc compiles the 72-byte struct assignment into a
+ * memcpy call (about 56 instructions on the M4F, once per frame); this is
+ * 18 loads and stores. test_node's can_stats_copied fails when a field is
+ * added to vsr_can_asm_stats and not here. */
+static void copy_can_stats(vsr_can_asm_stats *d, const vsr_can_asm_stats *s)
+{
+    d->frames_rx = s->frames_rx; d->frames_used = s->frames_used;
+    d->frames_pending = s->frames_pending; d->err_frames = s->err_frames;
+    d->rtr_frames = s->rtr_frames; d->unknown_id = s->unknown_id;
+    d->wrong_format = s->wrong_format; d->bad_len = s->bad_len; d->bad_crc = s->bad_crc;
+    d->bad_counter = s->bad_counter; d->duplicates = s->duplicates;
+    d->incomplete_frames = s->incomplete_frames; d->incomplete_samples = s->incomplete_samples;
+    d->samples_ok = s->samples_ok; d->counter_jumps = s->counter_jumps;
+    d->counter_skipped = s->counter_skipped; d->mag_late = s->mag_late;
+    d->queue_overruns = s->queue_overruns;
+}
+
 static size_t drain(vsr_node *n, uint64_t rx)
 {
     size_t made = 0;
@@ -495,7 +512,7 @@ static size_t drain(vsr_node *n, uint64_t rx)
         made += (size_t)(n->out_count - oc) + (n->h.output_overruns - ov);
     }
     if (vsr_can_asm_pop_mag(&n->can, &m)) { n->has_mag = m.valid; n->mag_b = m.mag_b; n->mag_seq = m.seq; }
-    n->h.can = *vsr_can_asm_stats_get(&n->can);   /* live: a kept health pointer stays current */
+    copy_can_stats(&n->h.can, vsr_can_asm_stats_get(&n->can));   /* live: a kept health pointer stays current */
     return made;
 }
 

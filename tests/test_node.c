@@ -6,6 +6,7 @@
 #include "vt.h"
 #include "ref.h"
 #include "versor/node.h"
+#include <string.h>
 
 static vsr_node N;                 /* static: same footprint on the target */
 static vsr_node_output LAST;
@@ -1583,6 +1584,24 @@ static void push_poll_return_records(void)
 
 /* ---- API corners --------------------------------------------------------- */
 
+/* The health record's assembler counters are the assembler's own, every
+ * field (src/node.c copies them one by one): each counter set to its own
+ * value (white box), one frame pushed, the two structs compare equal. */
+static void can_stats_copied(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    send(&se, exact_rate(1, 0, 0), 1000u);
+    uint32_t *c = (uint32_t *)(void *)&N.can.st;
+    for (size_t i = 0; i < sizeof N.can.st / sizeof *c; i++) c[i] = 1000u * (uint32_t)(i + 1u);
+    vsr_can_frame f;
+    memset(&f, 0, sizeof f);
+    f.id = 0x7FFu; f.len = 8;
+    (void)vsr_node_push_frame(&N, &f, se.rx_us);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(h->can.frames_rx == 1001u && h->can.unknown_id == 6001u);
+    VT_CHECK(memcmp(&h->can, vsr_can_asm_stats_get(&N.can), sizeof h->can) == 0);
+}
+
 static void api_corners(void)
 {
     vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
@@ -1670,5 +1689,6 @@ void suite_node(void)
     clipped_degrades();
     numeric_fault_restarts();
     push_poll_return_records();
+    can_stats_copied();
     api_corners();
 }
