@@ -9,7 +9,7 @@
 
 #if defined(VSR_ASM_M_FMA)
 /* v += w_op(w t) + u_v x t in place, t = 2 u_v x v from the doubled u_v
- * (exact), as 3 adds, 3 multiplies and 15 multiply-adds in an order with
+ * (exact), as 3 adds, 3 multiplies and 12 multiply-adds in an order with
  * no stall on a Cortex-M4F (each chain's next step 3 instructions later).
  * w_op "vfma.f32" rotates, "vfms.f32" rotates back. */
 #define VSR_ROTATE_ASM_(w_op, u, v) do {                                        \
