@@ -26,6 +26,29 @@ ROW_AWK='
     return "vsr_" row
   }
   function per_call(row) { return row ~ /^node_classic/ ? 3 : 1 }
+  # objdump syntax to llvm-mc syntax: branch targets become one label,
+  # comments go, a VFP immediate takes the value objdump decodes.
+  function clean(t,   m, v, k) {
+    if (t ~ /^vmov(\.f32)?\t[sd][0-9]+, #[0-9]+\t@/) {
+      k = split(t, v, " "); m = v[k]
+      sub(/#[0-9]+\t@.*/, "#" m, t)
+    }
+    sub(/\t@.*/, "", t); sub(/ *@.*/, "", t)
+    gsub(/[0-9a-f]+ <[^>]*>/, ".Lend", t)
+    # llvm-mca 14 crashes on post-indexed ldr/pre-indexed str of sp: the
+    # same instructions as pop/push of one register.
+    if (match(t, /^ldr(\.w)?\t[a-z0-9]+, \[sp\], #4$/)) { split(t, v, /[\t,]/); t = "pop\t{" v[2] "}" }
+    if (match(t, /^str(\.w)?\t[a-z0-9]+, \[sp, #-4\]!$/)) { split(t, v, /[\t,]/); t = "push\t{" v[2] "}" }
+    # llvm-mc 14 rejects or crashes on several of objdump'"'"'s .w spellings
+    # (sbcs.w/adc.w/mul.w, str.w with a negative offset, loads and stores
+    # with writeback): the width suffix goes, the instruction and its
+    # scheduling class stay (the model does not look at the encoding width).
+    sub(/\.w\t/, "\t", t)
+    # A call is "not modelled, 100 cycles" in llvm-mca: count it as the
+    # branch it is (the link register write is free on the M4).
+    sub(/^bl\t/, "b\t", t); sub(/^blx\t/, "bx\t", t)
+    return "\t" t
+  }
 '
 
 # ---- callgrind: inclusive instructions per call of each row's routine ----
@@ -88,29 +111,6 @@ mca_rows() {
       prevcall = incall
       next
     }
-    # objdump syntax to llvm-mc syntax: branch targets become one label,
-    # comments go, a VFP immediate takes the value objdump decodes.
-    function clean(t,   m, v, k) {
-      if (t ~ /^vmov(\.f32)?\t[sd][0-9]+, #[0-9]+\t@/) {
-        k = split(t, v, " "); m = v[k]
-        sub(/#[0-9]+\t@.*/, "#" m, t)
-      }
-      sub(/\t@.*/, "", t); sub(/ *@.*/, "", t)
-      gsub(/[0-9a-f]+ <[^>]*>/, ".Lend", t)
-      # llvm-mca 14 crashes on post-indexed ldr/pre-indexed str of sp: the
-      # same instructions as pop/push of one register.
-      if (match(t, /^ldr(\.w)?\t[a-z0-9]+, \[sp\], #4$/)) { split(t, v, /[\t,]/); t = "pop\t{" v[2] "}" }
-      if (match(t, /^str(\.w)?\t[a-z0-9]+, \[sp, #-4\]!$/)) { split(t, v, /[\t,]/); t = "push\t{" v[2] "}" }
-      # llvm-mc 14 rejects or crashes on several of objdump'"'"'s .w spellings
-      # (sbcs.w/adc.w/mul.w, str.w with a negative offset, loads and stores
-      # with writeback): the width suffix goes, the instruction and its
-      # scheduling class stay (the model does not look at the encoding width).
-      sub(/\.w\t/, "\t", t)
-      # A call is "not modelled, 100 cycles" in llvm-mca: count it as the
-      # branch it is (the link register write is free on the M4).
-      sub(/^bl\t/, "b\t", t); sub(/^blx\t/, "bx\t", t)
-      return "\t" t
-    }
     END { for (k in calls) printf "tr\t%d\t%d\t%d\n", k - 1, (k in per) ? per[k] : calls[k], n[k] }
   ' "$D/trace.txt" "$D/trace.sym" "$D/trace.dis" "$D/trace.log" > "$D/mca/trace.tsv"
   local k calls ins f sum c
@@ -168,14 +168,12 @@ asm_table() {
   for v in asm c; do
     for fn in vsr_quat_rotate vsr_quat_rotate_inv vsr_quat_to_mat3; do
       f="$D/asm/$v.$fn.s"
-      gawk -v fn="$fn" '
+      gawk -v fn="$fn" "$ROW_AWK"'
         $0 == "" { p = 0 }
         $0 ~ ("^[0-9a-f]+ <" fn ">:$") { p = 1; next }
         p && /^ +[0-9a-f]+:\t/ {
           t = $0; sub(/^ +[0-9a-f]+:\t/, "", t)
-          if (t ~ /\tnop$/ || t == "nop") next
-          if (t ~ /^vmov(\.f32)?\t[sd][0-9]+, #[0-9]+\t@/) { k = split(t, w, " "); m = w[k]; sub(/#[0-9]+\t@.*/, "#" m, t) }
-          sub(/\t@.*/, "", t); sub(/ *@.*/, "", t); print "\t" t
+          if (t !~ /\tnop$/ && t != "nop") print clean(t)
         }' "$D/asm/$v.dis" > "$f"
       n=$(grep -c . "$f")
       c=$("$MCA" -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1 "$f" 2>/dev/null | gawk '/^Total Cycles/ { print $3 }')
@@ -187,7 +185,7 @@ asm_table() {
   echo
   echo "| routine | hand-ordered (VSR_ASM_M_FMA): instr / llvm-mca cycles | gcc's C (-DVSR_NO_ASM): instr / llvm-mca cycles |"
   echo "|---|--:|--:|"
-  gawk -F'\t' '{ k[$2] = 1; v[$1, $2] = $3 " / " $4 } END {
+  gawk -F'\t' '{ v[$1, $2] = $3 " / " $4 } END {
       n = split("vsr_quat_rotate vsr_quat_rotate_inv vsr_quat_to_mat3", r, " ")
       for (i = 1; i <= n; i++) printf "| %s | %s | %s |\n", r[i], v["asm", r[i]], v["c", r[i]] }' "$D/asm/table.tsv"
   cat <<'TXT'

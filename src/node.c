@@ -481,7 +481,6 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     emit_record(n, s, done, n->t_prev, n->seq_prev, dt_s, nb, integrated);
 }
 
-/* Moves the assembler's output through the node, each sample read in place. */
 /* d = s field by field: gcc compiles the 72-byte struct assignment into a
  * memcpy call (about 56 instructions on the M4F, once per frame); this is
  * 18 loads and stores. test_node's can_stats_copied fails when a field is
@@ -499,6 +498,7 @@ static void copy_can_stats(vsr_can_asm_stats *d, const vsr_can_asm_stats *s)
     d->queue_overruns = s->queue_overruns;
 }
 
+/* Moves the assembler's output through the node, each sample read in place. */
 static size_t drain(vsr_node *n, uint64_t rx)
 {
     size_t made = 0;
