@@ -297,12 +297,44 @@ static void test_mutation_corners(void)
     VT_NEAR(vsr_quat_angle(vsr_quat_scale(u, 1e-30f)), a, 4 * EPS);
 }
 
+/* The vector routines against double: |v| (relative) and v/|v| over 1e+-37
+ * (|v|^2 under- and overflows in float, the scaled path), a x b relative to
+ * |a| |b|. */
+static void test_vec3_bounds(void)
+{
+    vt_rng r = vt_rng_make(9);
+    double wn = 0, wd = 0, wc = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_vec3 v = draw_vec3(&r, pow(10.0, vt_rng_uniform(&r, -37, 37)));
+        rv d = rv_of(v);
+        double ref = rv_norm(d);
+        double en = fabs((double)vsr_vec3_norm(v) - ref) / ref;
+        vsr_vec3 u = vsr_vec3_normalize(v);
+        double ed = fmax(fabs(u.x - d.x / ref), fmax(fabs(u.y - d.y / ref), fabs(u.z - d.z / ref)));
+        vsr_vec3 a = draw_vec3(&r, 10.0), b = draw_vec3(&r, 0.1);
+        rv ra = rv_of(a), rb = rv_of(b);
+        rv rc = { ra.y * rb.z - ra.z * rb.y, ra.z * rb.x - ra.x * rb.z, ra.x * rb.y - ra.y * rb.x };
+        vsr_vec3 c = vsr_vec3_cross(a, b);
+        double ec = fmax(fabs(c.x - rc.x), fmax(fabs(c.y - rc.y), fabs(c.z - rc.z))) / (rv_norm(ra) * rv_norm(rb));
+        if (!(en / EPS <= wn)) wn = en / EPS;
+        if (!(ed / EPS <= wd)) wd = ed / EPS;
+        if (!(ec / EPS <= wc)) wc = ec / EPS;
+    }
+    vt_measure("vec3_norm_err", wn, "eps rel");
+    vt_measure("vec3_normalize_err", wd, "eps");
+    vt_measure("vec3_cross_err", wc, "eps rel to norm(a) norm(b)");
+    VT_LE(wn, 2);
+    VT_LE(wd, 4);
+    VT_LE(wc, 2);
+}
+
 void suite_quat(void)
 {
     test_hamilton_basis();
     test_appendix_a_properties();
     test_product_bound();
     test_norm_normalize_bounds();
+    test_vec3_bounds();
     test_inverse_and_quotients();
     test_corners();
     test_angle();

@@ -607,6 +607,44 @@ static void test_two_vectors_corners(void)
     VT_LE(worst, 4 * EPS);
 }
 
+/* Axis-angle against double over axes of any length (1e+-30) and angles in
+ * [-2 pi, 2 pi]; the matrix products against double on rotation matrices. */
+static void test_axis_angle_mat3_bounds(void)
+{
+    vt_rng r = vt_rng_make(31);
+    double wa = 0, wm = 0, wv = 0;
+    for (int n = 0; n < N_RANDOM; n++) {
+        vsr_vec3 axis = draw_vec3(&r, pow(10.0, vt_rng_uniform(&r, -30, 30)));
+        float angle = (float)vt_rng_uniform(&r, -2 * PI, 2 * PI);
+        rv ax = rv_of(axis);
+        double na = rv_norm(ax);
+        rv a = { ax.x / na * angle, ax.y / na * angle, ax.z / na * angle };
+        double ea = rq_dist_sign(vsr_quat_from_axis_angle(axis, angle), rv_to_quat(a));
+        vsr_mat3 m1 = vsr_quat_to_mat3(draw_unit_quat(&r)), m2 = vsr_quat_to_mat3(draw_unit_quat(&r));
+        vsr_mat3 m = vsr_mat3_mul(m1, m2);
+        double em = 0;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double ref = (double)m1.m[i][0] * m2.m[0][j] + (double)m1.m[i][1] * m2.m[1][j] + (double)m1.m[i][2] * m2.m[2][j];
+                em = fmax(em, fabs(m.m[i][j] - ref));
+            }
+        vsr_vec3 v = draw_vec3(&r, 10.0);
+        vsr_vec3 mv = vsr_mat3_mul_vec3(m1, v);
+        double ev = 0, ref[3];
+        for (int i = 0; i < 3; i++) ref[i] = (double)m1.m[i][0] * v.x + (double)m1.m[i][1] * v.y + (double)m1.m[i][2] * v.z;
+        ev = fmax(fabs(mv.x - ref[0]), fmax(fabs(mv.y - ref[1]), fabs(mv.z - ref[2]))) / rv_norm(rv_of(v));
+        if (!(ea / EPS <= wa)) wa = ea / EPS;
+        if (!(em / EPS <= wm)) wm = em / EPS;
+        if (!(ev / EPS <= wv)) wv = ev / EPS;
+    }
+    vt_measure("from_axis_angle_err", wa, "eps");
+    vt_measure("mat3_mul_err", wm, "eps abs");
+    vt_measure("mat3_mul_vec3_err", wv, "eps rel to norm(v)");
+    VT_LE(wa, 8);
+    VT_LE(wm, 4);
+    VT_LE(wv, 4);
+}
+
 void suite_rotation(void)
 {
     test_rotate();
@@ -616,6 +654,7 @@ void suite_rotation(void)
     test_dcm_non_orthogonal();
     test_dcm_orthonormal();
     test_rotvec();
+    test_axis_angle_mat3_bounds();
     test_euler();
     test_two_vectors();
     test_rotvec_corners();

@@ -13,6 +13,7 @@ scipy is scalar-last (x, y, z, w); the header is scalar-first (w, x, y, z).
 import sys
 import numpy as np
 import scipy
+from scipy.integrate import quad
 from scipy.spatial.transform import Rotation as R, Slerp
 
 N = 200
@@ -50,6 +51,186 @@ def c_array(name, a, cols):
     a = np.asarray(a, dtype=np.float32).reshape(-1, cols)
     rows = ",\n".join("    { " + ", ".join(c_float(v) for v in row) + " }" for row in a)
     return f"static const float {name}[{len(a)}][{cols}] = {{\n{rows}\n}};\n"
+
+
+def hamilton(a, b):
+    """Hamilton product of scalar-first quaternions (numpy, rows)."""
+    aw, ax, ay, az = a.T
+    bw, bx, by, bz = b.T
+    return np.stack([aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by + ay * bw + az * bx - ax * bz,
+                     aw * bz + az * bw + ax * by - ay * bx], axis=-1)
+
+
+def log_scales(lo, hi, n):
+    return 10.0 ** rng.uniform(lo, hi, size=(n, 1))
+
+
+def from_sf_raw(q):   # scalar-first, any norm -> scipy (which normalises)
+    return R.from_quat(q[:, [1, 2, 3, 0]])
+
+
+def raw_sf(r):        # scipy -> scalar-first, sign as scipy keeps it
+    return r.as_quat()[:, [3, 0, 1, 2]]
+
+
+def algebra(p, q, v, t):
+    """The quaternion algebra and vector routines (second table)."""
+    n = len(p)
+    out = []
+    out.append(c_array("scipy_rotinv_pv", sf(p).inv().apply(v), 3))
+    out.append(c_array("scipy_ldiv_pq", to_sf(sf(p).inv() * sf(q)), 4))     # vsr_quat_ldiv(p, q) = p^-1 q
+    out.append(c_array("scipy_rdiv_pq", to_sf(sf(p) * sf(q).inv()), 4))     # vsr_quat_rdiv(p, q) = p q^-1
+    # non-unit quaternions over 36 decades (quotients stay finite in float): the
+    # scaled slow paths beyond 2^+-50
+    nu, nu2 = f32(p * log_scales(-18, 18, n)), f32(q * log_scales(-18, 18, n))
+    nn, nn2 = np.linalg.norm(nu, axis=1), np.linalg.norm(nu2, axis=1)
+    out.append(c_array("scipy_nu", nu, 4))
+    out.append(c_array("scipy_nu2", nu2, 4))
+    out.append(c_array("scipy_norm_nu", nn, 1))
+    out.append(c_array("scipy_normalize_nu", raw_sf(from_sf_raw(nu)), 4))
+    out.append(c_array("scipy_inv_nu", raw_sf(from_sf_raw(nu).inv()) / nn[:, None], 4))   # conj(q) / |q|^2
+    out.append(c_array("scipy_ldiv_nu", to_sf(from_sf_raw(nu).inv() * from_sf_raw(nu2)) * (nn2 / nn)[:, None], 4))
+    out.append(c_array("scipy_rdiv_nu", to_sf(from_sf_raw(nu) * from_sf_raw(nu2).inv()) * (nn / nn2)[:, None], 4))
+    out.append(c_array("scipy_angle_nu", from_sf_raw(nu).magnitude(), 1))
+    out.append(c_array("scipy_angle_between_nu", (from_sf_raw(nu).inv() * from_sf_raw(nu2)).magnitude(), 1))
+    # axis (any length) and angle in [-2 pi, 2 pi]
+    axis = f32(rng.normal(size=(n, 3)) * log_scales(-3, 3, n))
+    ang = f32(rng.uniform(-2 * np.pi, 2 * np.pi, size=n))
+    out.append(c_array("scipy_axis", axis, 3))
+    out.append(c_array("scipy_axis_angle", ang, 1))
+    out.append(c_array("scipy_quat_of_axis_angle",
+                       to_sf(R.from_rotvec(axis / np.linalg.norm(axis, axis=1)[:, None] * ang[:, None])), 4))
+    # two vectors: the first 160 at random, 20 within 1e-4..1e-2 rad of parallel,
+    # 20 within 1e-2..1e-1 rad of antiparallel; scipy's single-pair align_vectors
+    # is the shortest rotation
+    fr = rng.normal(size=(n, 3))
+    to = rng.normal(size=(n, 3))
+    for i in range(160, n):
+        near = rng.normal(size=3)
+        near -= fr[i] * np.dot(near, fr[i]) / np.dot(fr[i], fr[i])
+        gap = 10.0 ** rng.uniform(-4, -2) if i < 180 else np.pi - 10.0 ** rng.uniform(-2, -1)
+        to[i] = R.from_rotvec(near / np.linalg.norm(near) * gap).apply(fr[i])
+    fr, to = f32(fr * log_scales(-3, 3, n)), f32(to * log_scales(-3, 3, n))
+    tv = np.array([to_sf(R.from_quat(R.align_vectors(to[i:i + 1], fr[i:i + 1])[0].as_quat()[None]))[0]
+                   for i in range(n)])
+    out.append(c_array("scipy_tv_from", fr, 3))
+    out.append(c_array("scipy_tv_to", to, 3))
+    out.append(c_array("scipy_quat_of_tv", tv, 4))
+    # nlerp along the shorter arc (numpy): ((1 - t) p + t q') / |.|, q' = +-q with p.q' >= 0
+    sgn = np.where(np.sum(p * q, axis=1) < 0, -1.0, 1.0)[:, None]
+    qs = q * sgn
+    nl = (1 - t)[:, None] * p + t[:, None] * qs
+    out.append(c_array("scipy_nlerp_pq", nl / np.linalg.norm(nl, axis=1)[:, None], 4))
+    # the seed's interpolation from p to q' at quaternion angle phi (stored as
+    # float), against scipy's Slerp at the t that phi is exactly
+    phi21 = np.arccos(np.clip(np.sum(p * qs, axis=1), -1, 1))
+    phi = f32(t * phi21)
+    out.append(c_array("scipy_seed_phi", phi, 1))
+    out.append(c_array("scipy_seed_pq", np.array([to_sf(Slerp([0.0, 1.0], sf(np.stack([p[i], qs[i]])))([phi[i] / phi21[i]]))[0]
+                                                  for i in range(n)]), 4))
+    # Q(phi) - 1 over 11 decades of |phi| up to 4 rad: w part -2 sin^2(|phi|/4)
+    # (numpy, no cancellation), vector part scipy's
+    dirs = rng.normal(size=(n, 3))
+    e_in = f32(dirs / np.linalg.norm(dirs, axis=1)[:, None] * 10.0 ** rng.uniform(-10, np.log10(4.0), size=(n, 1)))
+    e_ang = np.linalg.norm(e_in, axis=1)
+    e_ref = np.column_stack([-2 * np.sin(e_ang / 4) ** 2, R.from_rotvec(e_in).as_quat()[:, :3]])
+    out.append(c_array("scipy_expm1_in", e_in, 3))
+    out.append(c_array("scipy_expm1", e_ref, 4))
+    # time derivative 1/2 p (x) (0, v) (numpy product)
+    out.append(c_array("scipy_deriv_pv", 0.5 * hamilton(p, np.column_stack([np.zeros(n), v])), 4))
+    # vectors over 74 decades (|v|^2 under- and overflows in float)
+    vn = f32(rng.normal(size=(n, 3)) * log_scales(-37, 37, n))
+    out.append(c_array("scipy_vn", vn, 3))
+    out.append(c_array("scipy_vnorm", np.linalg.norm(vn, axis=1), 1))
+    out.append(c_array("scipy_vnormalize", vn / np.linalg.norm(vn, axis=1)[:, None], 3))
+    w = f32(rng.normal(size=(n, 3)) * 10.0)
+    out.append(c_array("scipy_w", w, 3))
+    out.append(c_array("scipy_cross_vw", np.cross(v, w), 3))
+    mats = f32(sf(p).as_matrix())
+    out.append(c_array("scipy_mat_pp1", mats @ np.roll(mats, -1, axis=0), 9))   # M_i M_(i+1 mod N)
+    out.append(c_array("scipy_mat_v", np.einsum("nij,nj->ni", mats, v), 3))
+    return out
+
+
+def c_array_double(name, a, cols):
+    a = np.asarray(a, dtype=np.float64).reshape(-1, cols)
+    rows = ",\n".join("    { " + ", ".join(f"{v:.17g}" for v in row) + " }" for row in a)
+    return f"static const double {name}[{len(a)}][{cols}] = {{\n{rows}\n}};\n"
+
+
+CONING_N = 1200    # samples, divisible by 2 and 3
+
+
+def coning():
+    """Classical coning (docs/coning.md) with scipy: the gyro increments by
+    quadrature of the body rate, the truth by composing scipy Rotations, and
+    each vsr_att method's algorithm run in double on the float increments."""
+    alpha, f, h, phase = np.radians(5.0), 37.3, 1e-3, 0.3
+    om = 2 * np.pi * f
+    s, c = np.sin(alpha / 2), np.cos(alpha / 2)
+    ax = np.array([1.0, 2.0, 3.0])
+    q0 = R.from_rotvec(np.radians(130.0) * ax / np.linalg.norm(ax))
+
+    def truth(time):
+        th = om * time + phase
+        return q0 * R.from_quat([0.0, s * np.cos(th), s * np.sin(th), c])
+
+    rate = (lambda time: -2 * om * s * s,
+            lambda time: -om * np.sin(alpha) * np.sin(om * time + phase),
+            lambda time: om * np.sin(alpha) * np.cos(om * time + phase))
+    d = np.array([[quad(rate[j], k * h, (k + 1) * h, epsabs=1e-15, epsrel=1e-12)[0] for j in range(3)]
+                  for k in range(CONING_N)])
+    d = f32(d)
+    end = truth(CONING_N * h)
+    start32 = f32(raw_sf(R.from_quat(truth(0.0).as_quat()[None])))   # the float q0 given to vsr_att_init
+    start = from_sf_raw(start32)[0]
+
+    def compose(rotvecs):
+        r = start
+        for a in rotvecs:
+            r = r * R.from_rotvec(a)
+        return r
+
+    def euler_rv(a):    # q + 1/2 q (x) (0, a), renormalised: 2 atan(|a|/2) about a
+        n = np.linalg.norm(a)
+        return a * (2 * np.arctan(n / 2) / n)
+
+    def rk4(q, d1, d2):  # one RK4 step over both samples, w(t) T linear: 3 d1 - d2, d1 + d2, 3 d2 - d1
+        def f(qq, wt):
+            return 0.5 * hamilton(qq[None], np.concatenate([[0.0], wt])[None])[0]
+        w0, wm, w1 = 3 * d1 - d2, d1 + d2, 3 * d2 - d1
+        k1 = f(q, w0)
+        k2 = f(q + k1 / 2, wm)
+        k3 = f(q + k2 / 2, wm)
+        k4 = f(q + k3, w1)
+        q = q + (k1 + 2 * k2 + 2 * k3 + k4) / 6
+        return q / np.linalg.norm(q)
+
+    q = raw_sf(R.from_quat(start.as_quat()[None]))[0]
+    for k in range(0, CONING_N, 2):
+        q = rk4(q, d[k], d[k + 1])
+    c2 = [d[k] + d[k + 1] + (2.0 / 3.0) * np.cross(d[k], d[k + 1]) for k in range(0, CONING_N, 2)]
+    c3 = [d[k] + d[k + 1] + d[k + 2] + (9.0 / 20.0) * np.cross(d[k], d[k + 2])
+          + (27.0 / 40.0) * np.cross(d[k + 1], d[k + 2] - d[k]) for k in range(0, CONING_N, 3)]
+    ends = [raw_sf(R.from_quat(r.as_quat()[None]))[0] for r in
+            (compose([euler_rv(a) for a in d]), compose(d))] + [q] + \
+           [raw_sf(R.from_quat(r.as_quat()[None]))[0] for r in (compose(c2), compose(c3))]
+    end_sf = raw_sf(R.from_quat(end.as_quat()[None]))[0]
+    vs_truth = [(R.from_quat(end.as_quat()[None]).inv() * from_sf_raw(e[None])).magnitude()[0] for e in ends]
+    out = ["\n/* Classical coning: alpha 5 deg, f 37.3 Hz, phase 0.3, q0 130 deg about (1, 2, 3),\n"
+           " * %d increments of 1 ms by quadrature; the start truth rounded to float (q0 for\n"
+           " * vsr_att_init) and the end truth; each method's\n"
+           " * algorithm in double on these float increments (EULER, EXACT, RK4, CONING2,\n"
+           " * CONING3) and its angle from the end truth. */\n" % CONING_N]
+    out.append("#define SCIPY_CONING_N %d\n" % CONING_N)
+    out.append(c_array("scipy_coning_dth", d, 3))
+    out.append(c_array("scipy_coning_start", start32, 4))
+    out.append(c_array_double("scipy_coning_end", end_sf, 4))
+    out.append(c_array_double("scipy_coning_alg", np.array(ends), 4))
+    out.append(c_array_double("scipy_coning_alg_vs_truth", np.array(vs_truth), 1))
+    return out
 
 
 def main():
@@ -91,6 +272,8 @@ def main():
     out.append(c_array("scipy_euler_in", eul, 3))
     out.append(c_array("scipy_quat_of_euler", from_e, 4))
     out.append(c_array("scipy_slerp_pq", sl, 4))
+    out.extend(algebra(p, q, v, t))
+    out.extend(coning())
     out.append("\n#endif\n")
     sys.stdout.write("".join(out))
 
