@@ -127,7 +127,8 @@ static void scipy_algebra(void)
         worst(i < 160 ? &e_tv : i < 180 ? &e_tvpar : &e_tvanti, et);
         worst(&e_nl, qdist(vsr_quat_nlerp(p, q, scipy_t[i][0]), scipy_nlerp_pq[i]));
         vsr_quat qs = vsr_quat_dot(p, q) < 0.0f ? vsr_quat_scale(q, -1.0f) : q;
-        worst(&e_seed, qdist(vsr_quat_interp_seed(p, qs, scipy_seed_phi[i][0]), scipy_seed_pq[i]));
+        /* phi = t phi21 rounded to float: the point moves by half an ulp of phi at the most */
+        worst(&e_seed, qdist(vsr_quat_interp_seed(p, qs, scipy_seed_phi[i][0]), scipy_slerp_pq[i]));
         vsr_quat x = vsr_rotvec_expm1(va(scipy_expm1_in[i]));
         const float *xr = scipy_expm1[i];
         worst(&e_xw, fabs(x.w - xr[0]) / fabs(xr[0]));
@@ -145,7 +146,7 @@ static void scipy_algebra(void)
         }
         vsr_mat3 mm = vsr_mat3_mul(m, m1);
         for (int k = 0; k < 9; k++) worst(&e_mm, fabs(mm.m[k / 3][k % 3] - scipy_mat_pp1[i][k]));
-        worst(&e_mv, vmax(vsr_mat3_mul_vec3(m, v), scipy_mat_v[i], vsr_vec3_norm(v)));
+        worst(&e_mv, vmax(vsr_mat3_mul_vec3(m, w), scipy_mat_w[i], vsr_vec3_norm(w)));
     }
     vt_measure("rotate_inv_vs_scipy", e_rinv / EPS, "eps rel to norm(v)");
     vt_measure("ldiv_vs_scipy", e_ld / EPS, "eps");

@@ -84,7 +84,8 @@ def algebra(p, q, v, t):
     out.append(c_array("scipy_rdiv_pq", to_sf(sf(p) * sf(q).inv()), 4))     # vsr_quat_rdiv(p, q) = p q^-1
     # non-unit quaternions over 36 decades (quotients stay finite in float): the
     # scaled slow paths beyond 2^+-50
-    nu, nu2 = f32(p * log_scales(-18, 18, n)), f32(q * log_scales(-18, 18, n))
+    nu = f32(rng.normal(size=(n, 4)) * log_scales(-18, 18, n))
+    nu2 = f32(rng.normal(size=(n, 4)) * log_scales(-18, 18, n))
     nn, nn2 = np.linalg.norm(nu, axis=1), np.linalg.norm(nu2, axis=1)
     out.append(c_array("scipy_nu", nu, 4))
     out.append(c_array("scipy_nu2", nu2, 4))
@@ -123,13 +124,10 @@ def algebra(p, q, v, t):
     qs = q * sgn
     nl = (1 - t)[:, None] * p + t[:, None] * qs
     out.append(c_array("scipy_nlerp_pq", nl / np.linalg.norm(nl, axis=1)[:, None], 4))
-    # the seed's interpolation from p to q' at quaternion angle phi (stored as
-    # float), against scipy's Slerp at the t that phi is exactly
+    # the seed's interpolation from p to q' at quaternion angle phi = t phi21
+    # (rounded to float): compared with scipy_slerp_pq, Slerp at t
     phi21 = np.arccos(np.clip(np.sum(p * qs, axis=1), -1, 1))
-    phi = f32(t * phi21)
-    out.append(c_array("scipy_seed_phi", phi, 1))
-    out.append(c_array("scipy_seed_pq", np.array([to_sf(Slerp([0.0, 1.0], sf(np.stack([p[i], qs[i]])))([phi[i] / phi21[i]]))[0]
-                                                  for i in range(n)]), 4))
+    out.append(c_array("scipy_seed_phi", t * phi21, 1))
     # Q(phi) - 1 over 11 decades of |phi| up to 4 rad: w part -2 sin^2(|phi|/4)
     # (numpy, no cancellation), vector part scipy's
     dirs = rng.normal(size=(n, 3))
@@ -150,7 +148,7 @@ def algebra(p, q, v, t):
     out.append(c_array("scipy_cross_vw", np.cross(v, w), 3))
     mats = f32(sf(p).as_matrix())
     out.append(c_array("scipy_mat_pp1", mats @ np.roll(mats, -1, axis=0), 9))   # M_i M_(i+1 mod N)
-    out.append(c_array("scipy_mat_v", np.einsum("nij,nj->ni", mats, v), 3))
+    out.append(c_array("scipy_mat_w", np.einsum("nij,nj->ni", mats, w), 3))
     return out
 
 
