@@ -125,14 +125,41 @@ static inline vsr_quat shepperd_column(const bar_itzhack *k, bool largest, float
     return vsr_quat_make(k->c, k->e, k->f, k->kz);
 }
 
+/* c M with c > 0 making |c M|_F = sqrt(3), a rotation's: the same nearest
+ * rotation (R of the polar factor R P), and the scale at which K + I has the
+ * eigenvalue gap of a rotation (4 against 0 for any positive multiple of
+ * one). Rescaled by a power of two first, so that the sum of squares neither
+ * overflows nor underflows. A zero or non-finite M is returned as it is. */
+static vsr_mat3 rotation_scale(const vsr_mat3 *M)
+{
+    float mx = 0.0f;
+    for (int i = 0; i < 9; i++) mx = fmaxf(mx, fabsf(M->m[i / 3][i % 3]));
+    if (!(mx > 0.0f && mx <= FLT_MAX)) return *M;
+    int e;
+    (void)frexpf(mx, &e);
+    vsr_mat3 S;
+    float ss = 0.0f;
+    for (int i = 0; i < 9; i++) {
+        float v = ldexpf(M->m[i / 3][i % 3], -e);   /* exact: |v| < 1, subnormals scaled up */
+        S.m[i / 3][i % 3] = v;
+        ss += v * v;
+    }
+    float c = sqrtf(3.0f / ss);                      /* ss in [1/4, 9) */
+    for (int i = 0; i < 9; i++) S.m[i / 3][i % 3] *= c;
+    return S;
+}
+
 /* Power steps q <- (K + I) q from Shepperd's column until the part of the
  * product not along q is at rounding level: the dominant eigenvector, the
  * quaternion of the nearest rotation (Frobenius), the error shrinking by
  * about the defect each step; at most FROM_MAT3_MAX_STEPS. Only a
- * non-orthogonal M, or a zero, non-finite or extreme one, comes here. */
+ * non-orthogonal M, or a zero, non-finite or extreme one, comes here; it is
+ * brought to a rotation's scale first (any multiple of a rotation then
+ * converges at once, and the check cannot overflow). */
 VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see types.h */
 {
-    bar_itzhack k = bi_of(M);
+    vsr_mat3 S = rotation_scale(M);
+    bar_itzhack k = bi_of(&S);
     float kk;
     vsr_quat q = shepperd_column(&k, true, &kk);
     for (int it = 0; it < FROM_MAT3_MAX_STEPS; it++) {
@@ -158,14 +185,14 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
      * eigenvalue pk / kk (4 for a rotation) must also exceed 2: an M within
      * Frobenius distance 1 of a rotation has one eigenvalue above 2 and the
      * others below (||K + I - 4 q q^T||_2 <= 2 ||M - R||_F), so the column is
-     * the dominant eigenvector, not another one. */
+     * the dominant eigenvector, not another one. |p|^2 needs no lower limit
+     * for the fast 1/|p|: |p|^2 >= p_k^2 = pk^2 >= kk^4 >= 1. */
     vsr_quat p = bi_mul(&k, col);
     float pk = vsr_quat_dot(col, col);
     float res = off_axis(p, kk, col, pk);
     float pp = vsr_quat_dot(p, p);
     float r;
-    if (res <= FROM_MAT3_RESIDUAL * kk * pk && pk > 2.0f * kk &&
-        pp >= VSR_QUAT_FAST_MIN && pp <= VSR_QUAT_FAST_MAX) {
+    if (res <= FROM_MAT3_RESIDUAL * kk * pk && pk > 2.0f * kk && pp <= VSR_QUAT_FAST_MAX) {
         r = sqrtf(pp) * (1.0f / pp);   /* 1/|p|: independent operations, as in vsr_quat_normalize */
     } else {
         p = power_steps(&M);           /* non-orthogonal, zero, non-finite or extreme M: unit */

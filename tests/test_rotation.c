@@ -645,6 +645,66 @@ static void test_axis_angle_mat3_bounds(void)
     VT_LE(wv, 4);
 }
 
+/* ---- condition outcomes found untaken by make test-coverage ------------- */
+
+/* from_euler: one non-finite angle -> identity (rotation.h); from_two_vectors
+ * antiparallel where the least-aligned basis axis is y or z; from_mat3 of s R
+ * for any scale s in 1e+-30 is R, the nearest rotation (before 2026-12-14 the
+ * power steps ran at M's own scale: 1e-2 R gave nearly the identity, 1e6 R an
+ * error of 0.07), and of any matrix a unit quaternion, w >= 0 (rotation.h). */
+static void test_rotation_coverage_corners(void)
+{
+    vsr_euler en = { 0.1f, 0.2f, NAN }, ep = { 0.1f, INFINITY, 0.3f };
+    vsr_quat qe = vsr_quat_from_euler(en), qp = vsr_quat_from_euler(ep);
+    VT_CHECK(qe.w == 1.0f && qe.x == 0.0f && qp.w == 1.0f && qp.z == 0.0f);
+    static const float fs[2][3] = { { 0.5f, 1.0f, 0.1f }, { 1.0f, 0.2f, 0.5f } };
+    for (int k = 0; k < 2; k++) {
+        vsr_vec3 f = vsr_vec3_make(fs[k][0], fs[k][1], fs[k][2]);
+        vsr_quat q = vsr_quat_from_two_vectors(f, vsr_vec3_scale(f, -2.0f));
+        vsr_vec3 r = vsr_quat_rotate(q, vsr_vec3_normalize(f)), fn = vsr_vec3_normalize(f);
+        VT_LE(fabs(r.x + fn.x) + fabs(r.y + fn.y) + fabs(r.z + fn.z), 4 * EPS);
+        VT_NEAR(rq_norm(rq_of(q)), 1, 2 * EPS);
+        VT_CHECK(q.w >= 0.0f && fabsf(q.w) < 4 * EPS);
+    }
+    vsr_mat3 inf = { { { 1, 0, 0 }, { 0, INFINITY, 0 }, { 0, 0, 1 } } };
+    vsr_quat qi = vsr_quat_from_mat3(inf);
+    VT_CHECK(qi.w == 1.0f && qi.x == 0.0f && qi.y == 0.0f && qi.z == 0.0f);
+    /* 1e8 I: Shepperd's column is an exact eigenvector, but |p|^2 = 8e33 is past
+     * the fast range: the power steps give the identity */
+    vsr_mat3 sI = { { { 1e8f, 0, 0 }, { 0, 1e8f, 0 }, { 0, 0, 1e8f } } };
+    vsr_quat q8 = vsr_quat_from_mat3(sI);
+    VT_CHECK(q8.w == 1.0f && q8.x == 0.0f && q8.y == 0.0f && q8.z == 0.0f);
+    /* FLT_MAX R, R = pi about x: rescaled like any other M (its largest entry is FLT_MAX itself) */
+    vsr_mat3 fm = { { { FLT_MAX, 0, 0 }, { 0, -FLT_MAX, 0 }, { 0, 0, -FLT_MAX } } };
+    vsr_quat qf = vsr_quat_from_mat3(fm);
+    VT_CHECK(fabsf(qf.x) == 1.0f && qf.w == 0.0f && qf.y == 0.0f && qf.z == 0.0f);
+    vt_rng r = vt_rng_make(32);
+    double wbig = 0, wunit = 0;
+    int neg = 0;
+    for (int n = 0; n < 2000; n++) {
+        vsr_quat u = draw_unit_quat(&r);
+        vsr_mat3 m = vsr_quat_to_mat3(u), sm, any;
+        float sc = (float)pow(10.0, vt_rng_uniform(&r, -30, 30));
+        for (int i = 0; i < 9; i++) {
+            sm.m[i / 3][i % 3] = sc * m.m[i / 3][i % 3];
+            any.m[i / 3][i % 3] = (float)vt_rng_uniform(&r, -1, 1);
+        }
+        rm rmm;   /* the nearest rotation of the unscaled float matrix */
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        vsr_quat qs = vsr_quat_from_mat3(sm), qa = vsr_quat_from_mat3(any);
+        double es = rq_dist_sign(qs, rm_to_quat(rm_nearest_rotation(rmm)));
+        if (!(es / EPS <= wbig)) wbig = es / EPS;
+        double e2 = fabs(rq_norm(rq_of(qa)) - 1.0);
+        if (!(e2 / EPS <= wunit)) wunit = e2 / EPS;
+        if (!(qs.w >= 0.0f && qa.w >= 0.0f)) neg++;
+    }
+    vt_measure("from_mat3_scaled_rotation_err", wbig, "eps (s R, s in 1e+-30)");
+    vt_measure("from_mat3_any_unit_err", wunit, "eps");
+    VT_LE(wbig, 8);
+    VT_LE(wunit, 2);
+    VT_CHECK(neg == 0);
+}
+
 void suite_rotation(void)
 {
     test_rotate();
@@ -661,4 +721,5 @@ void suite_rotation(void)
     test_euler_corners();
     test_two_vectors_corners();
     test_dcm_corners();
+    test_rotation_coverage_corners();
 }

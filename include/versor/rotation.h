@@ -94,7 +94,9 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
  * pivot (exact near pi about any axis); shifted power steps on Bar-Itzhack's
  * K matrix then make it the nearest rotation (Frobenius) for a non-orthogonal
  * M: one step and a check for an orthogonal M, a few more for a defect of
- * 1e-2 (up to 8: enough for 0.1). Unit norm always; non-finite or zero
+ * 1e-2 (up to 8: enough for 0.1). A non-orthogonal M is brought to a
+ * rotation's scale first (|M|_F = sqrt(3); the nearest rotation does not
+ * change), so s R for any s > 0 gives R. Unit norm always; non-finite or zero
  * M -> identity. */
 vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
 
