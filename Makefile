@@ -44,7 +44,7 @@ $(BUILD)/obj:
 
 # Runs every registered test target, the fast library checks first; the
 # first failure stops it.
-TEST_FIRST  := test-unit test-unit-san test-refs test-readme test-target test-target-m4f-c test-target-m0plus test-target-m7 test-target-m33 test-target-rv32imf test-cross test-cmake \
+TEST_FIRST  := test-unit test-unit-san test-coverage test-refs test-readme test-target test-target-m4f-c test-target-m0plus test-target-m7 test-target-m33 test-target-rv32imf test-cross test-cmake \
                test-install test-dbc test-host test-tools test-vcan test-e2e test-sim \
                test-hostile test-valgrind test-fuzz test-soak
 TEST_ORDER   = $(foreach t,$(TEST_FIRST),$(filter $(t),$(TEST_TARGETS))) $(filter-out $(TEST_FIRST),$(TEST_TARGETS))
@@ -65,6 +65,7 @@ help:
 	@echo "make bounds         the unit tests' measured error bounds (build/bench/bounds.md)"
 	@echo "make cross          cross builds for Cortex-M0+/M4F/M7/M33 and RV32IMF (build/cross/report.md)"
 	@echo "make test-unit      the unit tests on the host (test-unit-san: under ASan+UBSan); any make test-<x> alone"
+	@echo "make test-coverage  line and condition coverage of the library by the unit tests (build/coverage/report.md)"
 	@echo "make test-target    the unit tests on an emulated Cortex-M4F (QEMU mps2-an386; test-target-m4f-c / -m0plus / -m7 / -m33 / -rv32imf)"
 	@echo "make fuzz           libFuzzer harnesses (FUZZ_SECONDS=20 each; fuzz-<name> one of $(FUZZ_NAMES);"
 	@echo "                    FUZZ_STRICT=1 stops on known findings too; fuzz-seeds writes the seed corpus fuzz/corpus)"

@@ -271,14 +271,14 @@ static void feed(vsr_att *s, vsr_vec3 d, vsr_vec3 lo, float dur)
             bool equal = same_dur(h1, dur);
             if (!(precise && (equal || ratio_ok(h1 / dur)))) {   /* the lean path: no division, no trig */
                 commit(s, vsr_rotvec_expm1(coning2(s->dth[0], d, k)));
-                break;
+            } else {
+                if (!equal) { float t = h1 + dur; k = t * t / (6.0f * h1 * dur); }
+                vsr_vec3 err = vsr_vec3_add(s->dth_lo[0], lo);
+                vsr_vec3 phi = vsum(s->dth[0], d, &err);
+                phi = vsum(phi, vsr_vec3_scale(vsr_vec3_cross(s->dth[0], d), k), &err);
+                expm1_split(phi, err, &e, &e_lo);
+                commit_split(s, e, e_lo);
             }
-            if (!equal) { float t = h1 + dur; k = t * t / (6.0f * h1 * dur); }
-            vsr_vec3 err = vsr_vec3_add(s->dth_lo[0], lo);
-            vsr_vec3 phi = vsum(s->dth[0], d, &err);
-            phi = vsum(phi, vsr_vec3_scale(vsr_vec3_cross(s->dth[0], d), k), &err);
-            expm1_split(phi, err, &e, &e_lo);
-            commit_split(s, e, e_lo);
         }
         break;
     case VSR_ATT_CONING3:
@@ -287,19 +287,19 @@ static void feed(vsr_att *s, vsr_vec3 d, vsr_vec3 lo, float dur)
         {
             if (!precise) {                                 /* the hot path */
                 commit(s, vsr_rotvec_expm1(coning3_equal(s->dth[0], s->dth[1], d)));
-                break;
+            } else {
+                float k[3];
+                coning3_weights(s->dth_dur[0], s->dth_dur[1], dur, k);
+                vsr_vec3 a = s->dth[0], b = s->dth[1];
+                vsr_vec3 err = vsr_vec3_add(vsr_vec3_add(s->dth_lo[0], s->dth_lo[1]), lo);
+                vsr_vec3 phi = vsum(vsum(a, b, &err), d, &err);
+                vsr_vec3 cr = vsr_vec3_scale(vsr_vec3_cross(a, b), k[0]);
+                cr = vmad(cr, vsr_vec3_cross(a, d), k[1]);
+                cr = vmad(cr, vsr_vec3_cross(b, d), k[2]);
+                phi = vsum(phi, cr, &err);
+                expm1_split(phi, err, &e, &e_lo);
+                commit_split(s, e, e_lo);
             }
-            float k[3];
-            coning3_weights(s->dth_dur[0], s->dth_dur[1], dur, k);
-            vsr_vec3 a = s->dth[0], b = s->dth[1];
-            vsr_vec3 err = vsr_vec3_add(vsr_vec3_add(s->dth_lo[0], s->dth_lo[1]), lo);
-            vsr_vec3 phi = vsum(vsum(a, b, &err), d, &err);
-            vsr_vec3 cr = vsr_vec3_scale(vsr_vec3_cross(a, b), k[0]);
-            cr = vmad(cr, vsr_vec3_cross(a, d), k[1]);
-            cr = vmad(cr, vsr_vec3_cross(b, d), k[2]);
-            phi = vsum(phi, cr, &err);
-            expm1_split(phi, err, &e, &e_lo);
-            commit_split(s, e, e_lo);
         }
         break;
     default:   /* VSR_ATT_EXACT */
@@ -388,17 +388,14 @@ static vsr_vec3 increment(vsr_vec3 mean, vsr_vec3 own, float h, vsr_vec3 *lo)
     return times_split(own, h, lo);
 }
 
-/* Mean rate over the newest interval [t[k-1], t[k]] from what is known now
- * (quadratic through three samples; trapezoid with two; the sample itself
- * for the first interval). */
+/* Mean rate over the newest interval [t[k-1], t[k]] from what is known now,
+ * n_rate >= 3 (rate_pending's last case): quadratic through the three newest
+ * samples, trapezoid next to a gap. */
 static vsr_vec3 newest_mean(const vsr_att *s)
 {
     const vsr_vec3 *w = s->w_hist;
-    if (s->n_rate == 1u) return w[3];
-    if (s->n_rate >= 3u) {
-        float p = dur_ratio(s->dt_hist[1], s->dt_hist[2]);
-        if (ratio_ok(p)) return interval_mean(&w[1], w[2], w[3], NULL, p, 1.0f);
-    }
+    float p = dur_ratio(s->dt_hist[1], s->dt_hist[2]);
+    if (ratio_ok(p)) return interval_mean(&w[1], w[2], w[3], NULL, p, 1.0f);
     return interval_mean(NULL, w[2], w[3], NULL, 1.0f, 1.0f);
 }
 

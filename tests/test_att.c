@@ -1056,6 +1056,29 @@ static void test_coning3_durations(void)
     VT_LE(e2, 3.0 * e02 + 1e-6);
 }
 
+/* ---- condition outcomes found untaken by make test-coverage ------------- */
+
+/* A CONING3 interval whose third sample has no duration (add_dtheta after two
+ * add_dtheta_dt) takes the equal-duration weights, as three add_dtheta do;
+ * a duration that is infinite (or NaN, zero, negative) is rejected. */
+static void test_att_coverage_corners(void)
+{
+    vsr_att a, b;
+    vsr_quat q0 = vsr_quat_normalize(vsr_quat_make(0.9f, 0.1f, -0.3f, 0.2f));
+    vsr_att_init(&a, q0, VSR_ATT_CONING3);
+    vsr_att_init(&b, q0, VSR_ATT_CONING3);
+    vsr_vec3 d[3] = { vsr_vec3_make(1e-3f, 2e-3f, 0), vsr_vec3_make(0, 2e-3f, 1e-3f), vsr_vec3_make(2e-3f, 0, -1e-3f) };
+    vsr_att_add_dtheta_dt(&a, d[0], 1e-3f);
+    vsr_att_add_dtheta_dt(&a, d[1], 1.2e-3f);
+    vsr_att_add_dtheta(&a, d[2]);
+    for (int i = 0; i < 3; i++) vsr_att_add_dtheta(&b, d[i]);
+    vsr_quat qa = vsr_att_get(&a), qb = vsr_att_get(&b);
+    VT_CHECK(qa.w == qb.w && qa.x == qb.x && qa.y == qb.y && qa.z == qb.z);
+    static const float bad[4] = { INFINITY, NAN, 0.0f, -1e-3f };
+    for (int i = 0; i < 4; i++) vsr_att_add_dtheta_dt(&a, d[0], bad[i]);
+    VT_CHECK(vsr_att_rejected(&a) == 4u && vsr_att_accepted(&a) == 3u);
+}
+
 void suite_att(void)
 {
     test_large_steps();
@@ -1082,4 +1105,5 @@ void suite_att(void)
     test_switch_weights();
     test_first_interval_gap();
     test_coning3_durations();
+    test_att_coverage_corners();
 }

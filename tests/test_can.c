@@ -5,6 +5,7 @@
 #include "vt.h"
 #include "versor/can_imu.h"
 #include "versor/vec3.h"
+#include <string.h>
 
 #define PI_D 3.14159265358979323846
 
@@ -1226,6 +1227,52 @@ static void asm_late_mag_patch(void)
     VT_CHECK(m.seq == 9u && m.clip == 0x080 && !m.valid);
 }
 
+/* ---- condition outcomes found untaken by make test-coverage ------------- */
+
+/* The assembler refuses each bad configuration field alone and takes the
+ * default (can_imu.h); an FD sample with a reading but no MAG validity bit
+ * goes out as "no reading", and a NaN dvel clears the ACCEL bit; an unknown
+ * result has the name "?". */
+static void can_coverage_corners(void)
+{
+    for (int k = 0; k < 4; k++) {
+        vsr_can_asm_config c = vsr_can_asm_config_default(VSR_IMU_DELTA);
+        if (k == 0) c.kind = (vsr_imu_kind)7;
+        if (k == 1) c.ids.fd_id = c.ids.classic_base + 2u;
+        if (k == 2) c.timeout_us = 0;
+        if (k == 3) c.max_hold = VSR_CAN_ASM_SLOTS;
+        VT_CHECK(!vsr_can_asm_init(&A, &c));
+        VT_CHECK(A.cfg.kind == VSR_IMU_RATE && A.cfg.timeout_us == 10000u && A.cfg.max_hold == 1u);
+    }
+    vsr_can_ids ids = vsr_can_ids_default();
+    vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    vsr_can_frame f;
+    vsr_can_msg m;
+    s.has_mag = true;
+    s.mag_b = v3(10, 20, 30);
+    s.valid = VSR_IMU_VALID_GYRO | VSR_IMU_VALID_ACCEL;
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK && !m.fd.has_mag && !(m.fd.valid & VSR_IMU_VALID_MAG));
+    s = vsr_imu_sample_default(VSR_IMU_DELTA);
+    s.dvel_b = v3(0, NAN, 0);
+    vsr_can_encode_fd(&ids, &s, &f);
+    VT_CHECK(vsr_can_decode(&ids, &f, &m) == VSR_CAN_OK && !(m.fd.valid & VSR_IMU_VALID_ACCEL) &&
+             (m.fd.valid & VSR_IMU_VALID_GYRO));
+    VT_CHECK(strcmp(vsr_can_result_name((vsr_can_result)99), "?") == 0);
+    /* Two queued samples under one counter (a new seq reusing it): a late MAG
+     * for that counter patches the newer one only. */
+    vsr_can_frame g1[4], g2[4];
+    vsr_imu_sample o;
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(g1, 0, (int)frames_of(1, 4, false, g1), 100);
+    VT_CHECK(frames_of(2, 4, true, g2) == 4);
+    push_range(g2, 0, 3, 200);
+    VT_CHECK(vsr_can_asm_push(&A, &g2[3], 210) == VSR_CAN_OK);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.seq == 1 && !o.has_mag);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.seq == 2 && o.has_mag);
+    VT_NEAR(o.mag_b.z, 2.0, 0.1);
+}
+
 void suite_can(void)
 {
     scaling_constants();
@@ -1264,4 +1311,5 @@ void suite_can(void)
     asm_slot_starts_clean();
     asm_key_order();
     asm_late_mag_patch();
+    can_coverage_corners();
 }

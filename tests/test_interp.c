@@ -168,6 +168,33 @@ static void test_interp_seed_phi(void)
     VT_CHECK(x.w == h.w && x.x == h.x && x.y == h.y && x.z == h.z);
 }
 
+/* ---- condition outcomes found untaken by make test-coverage ------------- */
+
+/* slerp extrapolating between equal inputs gives a (no tangent); a non-finite
+ * b or t -> identity (interp.h); nlerp whose combination is exactly zero
+ * (t = -1 between a and 2a) -> a normalised; interp_seed with a non-finite
+ * phi, or a U21 whose vector part overflows, -> U10. */
+static void test_interp_coverage_corners(void)
+{
+    vsr_quat a = vsr_quat_normalize(vsr_quat_make(0.5f, -0.1f, 0.3f, 0.8f));
+    vsr_quat e = vsr_quat_slerp(a, a, 2.0f);
+    VT_LE(rq_dist_sign(e, rq_of(a)), 2 * EPS);
+    vsr_quat nb = vsr_quat_slerp(a, vsr_quat_make(1, NAN, 0, 0), 0.5f), nt = vsr_quat_slerp(a, a, NAN);
+    vsr_quat na = vsr_quat_slerp(vsr_quat_make(INFINITY, 0, 0, 0), a, 0.5f);
+    VT_CHECK(nb.w == 1.0f && nb.x == 0.0f && nt.w == 1.0f && nt.x == 0.0f && na.w == 1.0f && na.x == 0.0f);
+    /* nlerp overflowing to a non-finite combination -> a normalised */
+    vsr_quat big = vsr_quat_scale(a, 3e38f), o = vsr_quat_nlerp(big, vsr_quat_scale(a, -3e38f), 3.0f);
+    VT_LE(rq_dist_sign(o, rq_of(a)), 2 * EPS);
+    vsr_quat z = vsr_quat_nlerp(a, vsr_quat_scale(a, 2.0f), -1.0f);
+    VT_LE(rq_dist_sign(z, rq_of(a)), 2 * EPS);
+    vsr_quat b = vsr_quat_normalize(vsr_quat_make(0.1f, 0.9f, -0.2f, 0.3f));
+    vsr_quat s1 = vsr_quat_interp_seed(a, b, NAN);
+    VT_CHECK(s1.w == a.w && s1.x == a.x && s1.y == a.y && s1.z == a.z);
+    vsr_quat h1 = vsr_quat_make(1e30f, 1e30f, 0, 0), h2 = vsr_quat_make(1e30f, 0, 1e30f, 0);
+    vsr_quat s2 = vsr_quat_interp_seed(h1, h2, 0.1f);
+    VT_CHECK(s2.w == h1.w && s2.x == h1.x && s2.y == h1.y && s2.z == h1.z);
+}
+
 void suite_interp(void)
 {
     test_slerp_bound();
@@ -176,4 +203,5 @@ void suite_interp(void)
     test_nlerp();
     test_interp_seed();
     test_interp_seed_phi();
+    test_interp_coverage_corners();
 }

@@ -1647,6 +1647,86 @@ static void api_corners(void)
     VT_CHECK(names == 0 && VSR_NODE_VALID == 0 && VSR_NODE_DEGRADED == 1 && VSR_NODE_INVALID == 2);
 }
 
+/* ---- condition outcomes found untaken by make test-coverage ------------- */
+
+/* The resyncs after n samples spacing_us apart, as resync_with_spacing, with
+ * max_gap_us configured: it is then the longest spacing of a resync run. */
+static uint32_t resync_with_max_gap(uint32_t max_gap_us, uint32_t spacing_us, int n)
+{
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1000;
+    c.max_gap_us = max_gap_us;
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 3000000u, 10);
+    vsr_vec3 w = exact_rate(0, 0, 200);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    vsr_imu_sample j = next_sample(&se, w, 1000u);
+    j.time_us += 0x7FFF0000u;
+    push_frames(&se, &j);
+    for (int k = 0; k < n; k++) send(&se, w, spacing_us);
+    return vsr_node_get_health(&N)->resyncs;
+}
+
+/* An unknown status has the name "?"; each bad configuration field alone is
+ * refused (node.h); a configured stale_us and max_gap_us are the thresholds
+ * used; a classic timeline that would unwrap to before zero keeps its wire
+ * time (node.h: never below zero). */
+static void node_coverage_corners(void)
+{
+    VT_CHECK(strcmp(vsr_node_status_name((vsr_node_status)99), "?") == 0);
+    for (int k = 0; k < 5; k++) {
+        vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+        if (k == 4) c.q0_nb = vsr_quat_make(1, NAN, 0, 0);
+        if (k == 0) c.method = (vsr_att_method)99;
+        if (k == 1) c.recon = (vsr_att_recon)99;
+        if (k == 2) c.healthy_n = 0;
+        if (k == 3) c.resync_n = 0;
+        VT_CHECK(!vsr_node_init(&N, &c));
+    }
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1000;
+    c.stale_us = 20000;
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 0, 0);
+    vsr_vec3 w = exact_rate(0, 100, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    uint64_t rx = LAST.rx_time_us;
+    (void)vsr_node_poll(&N, rx + 20000u);
+    VT_CHECK(h->stale_events == 0);
+    (void)vsr_node_poll(&N, rx + 20001u);
+    VT_CHECK(h->stale_events == 1);
+    VT_CHECK(resync_with_max_gap(9000u, 9000u, 5) == 1);    /* default limit: 7000 */
+    VT_CHECK(resync_with_max_gap(9000u, 9001u, 10) == 0);
+    /* A resync onto a classic timeline that unwraps to before zero (9096 us
+     * before the current time of 5000 us): its wire time is kept, and the
+     * stream then wraps past 2^32 as usual. */
+    se = start_1khz(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 5; k++) send(&se, w, 1000u);
+    se.t_us = 0xFFFFF000u - 1000u;
+    int rn = (int)vsr_node_config_default(VSR_IMU_RATE).resync_n;
+    for (int k = 0; k < rn; k++) send(&se, w, 1000u);
+    VT_CHECK(h->resyncs == 1 && LAST.sample_time_us == se.t_us);
+    for (int k = 0; k < 10; k++) send(&se, w, 1000u);
+    VT_CHECK(h->time_wraps == 1 && LAST.sample_time_us == se.t_us && se.t_us > 0xFFFFFFFFu);
+    /* While the period is learned: a seq first seen with its time going back
+     * (rejected, the seq counted), then again with a good time: taken, but no
+     * interval to learn from (it is not the seq after the newest counted), so
+     * the period is learned one clean interval later. */
+    se = learning_stream(VSR_IMU_RATE, w, 3);
+    vsr_imu_sample bad = next_sample(&se, w, 1000u), good = bad;
+    bad.time_us -= 5000u;
+    push_frames(&se, &bad);
+    good.counter = se.counter;
+    se.counter = vsr_can_counter_next(VSR_IMU_RATE, se.counter);
+    push_frames(&se, &good);
+    VT_CHECK(h->time_backwards == 1 && h->samples_ok == 4 && h->samples_lost == 0);
+    for (int k = 0; k < 5; k++) send(&se, w, 1000u);        /* 2 + 5 clean intervals of LEARN_N = 8 */
+    VT_CHECK(h->period_us == 0);
+    send(&se, w, 1000u);
+    VT_CHECK(h->period_us == 1000u);
+}
+
 void suite_node(void)
 {
     classic_constant_rate();
@@ -1691,4 +1771,5 @@ void suite_node(void)
     push_poll_return_records();
     can_stats_copied();
     api_corners();
+    node_coverage_corners();
 }

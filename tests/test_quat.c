@@ -328,6 +328,28 @@ static void test_vec3_bounds(void)
     VT_LE(wc, 2);
 }
 
+/* ---- condition outcomes found untaken by make test-coverage ------------- */
+
+/* Each component alone non-finite: is_finite false, the scaled norm NaN or
+ * Inf (vec3.h); a vector part that is not finite in q alone: neither
+ * parallel nor perpendicular (quat.h). */
+static void test_coverage_corners(void)
+{
+    int bad = 0;
+    for (int i = 0; i < 3; i++) {
+        float c[3] = { 1, 2, 3 };
+        c[i] = NAN;
+        if (vsr_vec3_is_finite(vsr_vec3_make(c[0], c[1], c[2]))) bad++;
+        if (!isnan(vsr_vec3_norm_scaled(c[0], c[1], c[2]))) bad++;
+        c[i] = -INFINITY;
+        if (vsr_vec3_is_finite(vsr_vec3_make(c[0], c[1], c[2]))) bad++;
+        if (!(vsr_vec3_norm_scaled(c[0], c[1], c[2]) == INFINITY)) bad++;
+    }
+    VT_CHECK(bad == 0);
+    vsr_quat p = Q(1, 2, 3, 4), qn = Q(1, 0, NAN, 0);
+    VT_CHECK(!vsr_quat_parallel(p, qn, 1.0f) && !vsr_quat_perpendicular(p, qn, 1.0f));
+}
+
 void suite_quat(void)
 {
     test_hamilton_basis();
@@ -341,4 +363,5 @@ void suite_quat(void)
     test_parallel_perpendicular();
     test_deriv();
     test_mutation_corners();
+    test_coverage_corners();
 }
