@@ -1262,12 +1262,16 @@ static void period_learning(void)
     VT_CHECK(h->period_us == 1000u && h->gaps_long == 0);
 }
 
-/* A classic 1 kHz timeline (period configured), a bogus sample far ahead,
- * then the real stream again with its samples spacing_us apart (seq ahead):
- * the number of resyncs after n of them. */
-static uint32_t resync_with_spacing(uint32_t spacing_us, int n)
+/* A classic 1 kHz timeline (period configured; max_gap_us as given, 0 the
+ * default), a bogus sample far ahead, then the real stream again with its
+ * samples spacing_us apart (seq ahead): the number of resyncs after n of them. */
+static uint32_t resync_with_max_gap(uint32_t max_gap_us, uint32_t spacing_us, int n)
 {
-    sensor se = start_1khz(VSR_IMU_RATE, 3000000u, 10);
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    c.period_us = 1000;
+    c.max_gap_us = max_gap_us;
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 3000000u, 10);
     vsr_vec3 w = exact_rate(0, 0, 200);
     for (int k = 0; k < 30; k++) send(&se, w, 1000u);
     vsr_imu_sample j = next_sample(&se, w, 1000u);
@@ -1282,8 +1286,8 @@ static uint32_t resync_with_spacing(uint32_t spacing_us, int n)
  * so does any sample the timeline accepts. */
 static void resync_run_consistency(void)
 {
-    VT_CHECK(resync_with_spacing(7000u, 5) == 1);          /* (5 + 2) periods apart */
-    VT_CHECK(resync_with_spacing(7001u, 10) == 0);         /* one us more */
+    VT_CHECK(resync_with_max_gap(0, 7000u, 5) == 1);       /* (5 + 2) periods apart */
+    VT_CHECK(resync_with_max_gap(0, 7001u, 10) == 0);      /* one us more */
 
     /* Times going back within the run: never consistent. */
     sensor se = start_1khz(VSR_IMU_RATE, 3000000u, 10);
@@ -1649,24 +1653,6 @@ static void api_corners(void)
 
 /* ---- condition outcomes found untaken by make test-coverage ------------- */
 
-/* The resyncs after n samples spacing_us apart, as resync_with_spacing, with
- * max_gap_us configured: it is then the longest spacing of a resync run. */
-static uint32_t resync_with_max_gap(uint32_t max_gap_us, uint32_t spacing_us, int n)
-{
-    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
-    c.period_us = 1000;
-    c.max_gap_us = max_gap_us;
-    reset(&c);
-    sensor se = sensor_make(VSR_IMU_RATE, 3000000u, 10);
-    vsr_vec3 w = exact_rate(0, 0, 200);
-    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
-    vsr_imu_sample j = next_sample(&se, w, 1000u);
-    j.time_us += 0x7FFF0000u;
-    push_frames(&se, &j);
-    for (int k = 0; k < n; k++) send(&se, w, spacing_us);
-    return vsr_node_get_health(&N)->resyncs;
-}
-
 /* An unknown status has the name "?"; each bad configuration field alone is
  * refused (node.h); a configured stale_us and max_gap_us are the thresholds
  * used; a classic timeline that would unwrap to before zero keeps its wire
@@ -1696,7 +1682,7 @@ static void node_coverage_corners(void)
     VT_CHECK(h->stale_events == 0);
     (void)vsr_node_poll(&N, rx + 20001u);
     VT_CHECK(h->stale_events == 1);
-    VT_CHECK(resync_with_max_gap(9000u, 9000u, 5) == 1);    /* default limit: 7000 */
+    VT_CHECK(resync_with_max_gap(9000u, 9000u, 5) == 1);    /* max_gap_us is the run's limit (default: 7000) */
     VT_CHECK(resync_with_max_gap(9000u, 9001u, 10) == 0);
     /* A resync onto a classic timeline that unwraps to before zero (9096 us
      * before the current time of 5000 us): its wire time is kept, and the
