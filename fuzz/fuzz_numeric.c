@@ -389,6 +389,18 @@ static void check_from_mat3(vsr_mat3 m, vsr_quat q)
     CHECK(b.w >= 0.0f && q_unit_err(b) <= 4.0 * EPS, "from_mat3(to_mat3" QF ") = " QF, QA(u), QA(b));
     double ang = dq_angle_between(dq_of(b), dq_of(u));
     CHECK(ang <= 32.0 * EPS, "from_mat3(to_mat3" QF ") = " QF ", off by %g rad", QA(u), QA(b), ang);
+    /* A positive multiple of it gives the same quaternion (rotation.h), the
+     * scale taken from the input. */
+    float s = fabsf(m.m[0][0]);
+    if (s >= 1e-30f && s <= 1e30f) {
+        vsr_mat3 ms;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) ms.m[i][j] = s * mu.m[i][j];
+        vsr_quat bs = vsr_quat_from_mat3(ms);
+        double as = dq_angle_between(dq_of(bs), dq_of(u));
+        CHECK(bs.w >= 0.0f && as <= 32.0 * EPS, "from_mat3(%a to_mat3" QF ") = " QF ", off by %g rad",
+              (double)s, QA(u), QA(bs), as);
+    }
     vsr_quat bo = vsr_quat_from_mat3_orthonormal(mu);
     CHECK(bo.w >= 0.0f && q_unit_err(bo) <= 8.0 * EPS, "from_mat3_orthonormal(to_mat3" QF ") = " QF, QA(u), QA(bo));
     ang = dq_angle_between(dq_of(bo), dq_of(u));

@@ -71,6 +71,10 @@ static void seeds_numeric(void)
     numeric_one("huge", qm(huge, huge, -huge, 1), qm(1, 0, 0, huge), vm(huge, huge, 0), vm(1e30f, 0, 0), huge, 1e30f, NULL);
     numeric_one("neg_zero", qm(-0.0f, -0.0f, 0, -0.0f), qm(-1.0f, -0.0f, 0, 0), vm(-0.0f, 0, 0), vm(0, -0.0f, 0), -0.0f, -0.0f, NULL);
     numeric_one("extrapolate", r1, near_pi, vm(100.0f, -50.0f, 25.0f), vm(1, 1, 1), 1e4f, 3.0f, skew);
+    /* F11: 1e-2 R to from_mat3 (the scale of the harness's s to_mat3(q) is |m00|) */
+    float scaled[9];
+    for (int i = 0; i < 9; i++) scaled[i] = 1e-2f * m9[i];
+    numeric_one("regress_f11_scaled_rotation", r1, near_pi, vm(0.3f, -0.2f, 0.1f), vm(-0.3f, 0.2f, -0.1f), 2.0f, 0.25f, scaled);
 }
 
 /* ---- att: q0, method, recon, then ops (fuzz_att.c) ---------------------------- */
