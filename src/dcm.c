@@ -140,7 +140,7 @@ static vsr_mat3 rotation_scale(const vsr_mat3 *M)
     vsr_mat3 S;
     float ss = 0.0f;
     for (int i = 0; i < 9; i++) {
-        float v = ldexpf(M->m[i / 3][i % 3], -e);   /* exact: |v| < 1, subnormals scaled up */
+        float v = ldexpf(M->m[i / 3][i % 3], -e);   /* |v| < 1; exact unless below 2^-126 of the largest */
         S.m[i / 3][i % 3] = v;
         ss += v * v;
     }
