@@ -630,9 +630,9 @@ static void test_axis_angle_mat3_bounds(void)
             }
         vsr_vec3 v = draw_vec3(&r, 10.0);
         vsr_vec3 mv = vsr_mat3_mul_vec3(m1, v);
-        double ev = 0, ref[3];
+        double ref[3];
         for (int i = 0; i < 3; i++) ref[i] = (double)m1.m[i][0] * v.x + (double)m1.m[i][1] * v.y + (double)m1.m[i][2] * v.z;
-        ev = fmax(fabs(mv.x - ref[0]), fmax(fabs(mv.y - ref[1]), fabs(mv.z - ref[2]))) / rv_norm(rv_of(v));
+        double ev = fmax(fabs(mv.x - ref[0]), fmax(fabs(mv.y - ref[1]), fabs(mv.z - ref[2]))) / rv_norm(rv_of(v));
         if (!(ea / EPS <= wa)) wa = ea / EPS;
         if (!(em / EPS <= wm)) wm = em / EPS;
         if (!(ev / EPS <= wv)) wv = ev / EPS;

@@ -97,8 +97,6 @@ static double qrel(vsr_quat q, const float r[4])
     return rq_dist_sign(q, ref) / rq_norm(ref);
 }
 
-static double vnorm_d(const float r[3]) { return sqrt((double)r[0] * r[0] + (double)r[1] * r[1] + (double)r[2] * r[2]); }
-
 static void worst(double *w, double e) { if (!(e <= *w)) *w = e; }   /* a NaN error is the worst */
 
 /* The algebra, the other conversions, interpolation, Q(phi) - 1, the
@@ -132,7 +130,7 @@ static void scipy_algebra(void)
         vsr_quat x = vsr_rotvec_expm1(va(scipy_expm1_in[i]));
         const float *xr = scipy_expm1[i];
         worst(&e_xw, fabs(x.w - xr[0]) / fabs(xr[0]));
-        worst(&e_xv, vmax(vsr_vec3_make(x.x, x.y, x.z), xr + 1, vnorm_d(xr + 1)));
+        worst(&e_xv, vmax(vsr_quat_ve(x), xr + 1, rv_norm(rv_of(va(xr + 1)))));
         worst(&e_der, qrel_signed(vsr_quat_deriv(p, v), scipy_deriv_pv[i]));
         vsr_vec3 vn = va(scipy_vn[i]);
         worst(&e_vn, fabs(vsr_vec3_norm(vn) - scipy_vnorm[i][0]) / scipy_vnorm[i][0]);

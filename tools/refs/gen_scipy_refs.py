@@ -34,8 +34,8 @@ def sf(q):   # scalar-first -> scipy
     return R.from_quat(q[:, [1, 2, 3, 0]])
 
 
-def to_sf(r):  # scipy -> scalar-first, w >= 0
-    q = r.as_quat()[:, [3, 0, 1, 2]]
+def to_sf(r):  # scipy (one rotation or many) -> scalar-first rows, w >= 0
+    q = np.atleast_2d(r.as_quat())[:, [3, 0, 1, 2]]
     q[q[:, 0] < 0] *= -1
     return q
 
@@ -67,12 +67,8 @@ def log_scales(lo, hi, n):
     return 10.0 ** rng.uniform(lo, hi, size=(n, 1))
 
 
-def from_sf_raw(q):   # scalar-first, any norm -> scipy (which normalises)
-    return R.from_quat(q[:, [1, 2, 3, 0]])
-
-
-def raw_sf(r):        # scipy -> scalar-first, sign as scipy keeps it
-    return r.as_quat()[:, [3, 0, 1, 2]]
+def raw_sf(r):        # scipy (one rotation or many) -> scalar-first rows, sign as scipy keeps it
+    return np.atleast_2d(r.as_quat())[:, [3, 0, 1, 2]]
 
 
 def algebra(p, q, v, t):
@@ -90,12 +86,12 @@ def algebra(p, q, v, t):
     out.append(c_array("scipy_nu", nu, 4))
     out.append(c_array("scipy_nu2", nu2, 4))
     out.append(c_array("scipy_norm_nu", nn, 1))
-    out.append(c_array("scipy_normalize_nu", raw_sf(from_sf_raw(nu)), 4))
-    out.append(c_array("scipy_inv_nu", raw_sf(from_sf_raw(nu).inv()) / nn[:, None], 4))   # conj(q) / |q|^2
-    out.append(c_array("scipy_ldiv_nu", to_sf(from_sf_raw(nu).inv() * from_sf_raw(nu2)) * (nn2 / nn)[:, None], 4))
-    out.append(c_array("scipy_rdiv_nu", to_sf(from_sf_raw(nu) * from_sf_raw(nu2).inv()) * (nn / nn2)[:, None], 4))
-    out.append(c_array("scipy_angle_nu", from_sf_raw(nu).magnitude(), 1))
-    out.append(c_array("scipy_angle_between_nu", (from_sf_raw(nu).inv() * from_sf_raw(nu2)).magnitude(), 1))
+    out.append(c_array("scipy_normalize_nu", raw_sf(sf(nu)), 4))
+    out.append(c_array("scipy_inv_nu", raw_sf(sf(nu).inv()) / nn[:, None], 4))   # conj(q) / |q|^2
+    out.append(c_array("scipy_ldiv_nu", to_sf(sf(nu).inv() * sf(nu2)) * (nn2 / nn)[:, None], 4))
+    out.append(c_array("scipy_rdiv_nu", to_sf(sf(nu) * sf(nu2).inv()) * (nn / nn2)[:, None], 4))
+    out.append(c_array("scipy_angle_nu", sf(nu).magnitude(), 1))
+    out.append(c_array("scipy_angle_between_nu", (sf(nu).inv() * sf(nu2)).magnitude(), 1))
     # axis (any length) and angle in [-2 pi, 2 pi]
     axis = f32(rng.normal(size=(n, 3)) * log_scales(-3, 3, n))
     ang = f32(rng.uniform(-2 * np.pi, 2 * np.pi, size=n))
@@ -114,8 +110,7 @@ def algebra(p, q, v, t):
         gap = 10.0 ** rng.uniform(-4, -2) if i < 180 else np.pi - 10.0 ** rng.uniform(-2, -1)
         to[i] = R.from_rotvec(near / np.linalg.norm(near) * gap).apply(fr[i])
     fr, to = f32(fr * log_scales(-3, 3, n)), f32(to * log_scales(-3, 3, n))
-    tv = np.array([to_sf(R.from_quat(R.align_vectors(to[i:i + 1], fr[i:i + 1])[0].as_quat()[None]))[0]
-                   for i in range(n)])
+    tv = np.array([to_sf(R.align_vectors(to[i:i + 1], fr[i:i + 1])[0])[0] for i in range(n)])
     out.append(c_array("scipy_tv_from", fr, 3))
     out.append(c_array("scipy_tv_to", to, 3))
     out.append(c_array("scipy_quat_of_tv", tv, 4))
@@ -182,8 +177,8 @@ def coning():
                   for k in range(CONING_N)])
     d = f32(d)
     end = truth(CONING_N * h)
-    start32 = f32(raw_sf(R.from_quat(truth(0.0).as_quat()[None])))   # the float q0 given to vsr_att_init
-    start = from_sf_raw(start32)[0]
+    start32 = f32(raw_sf(truth(0.0)))   # the float q0 given to vsr_att_init
+    start = sf(start32)[0]
 
     def compose(rotvecs):
         r = start
@@ -206,17 +201,15 @@ def coning():
         q = q + (k1 + 2 * k2 + 2 * k3 + k4) / 6
         return q / np.linalg.norm(q)
 
-    q = raw_sf(R.from_quat(start.as_quat()[None]))[0]
+    q = raw_sf(start)[0]
     for k in range(0, CONING_N, 2):
         q = rk4(q, d[k], d[k + 1])
     c2 = [d[k] + d[k + 1] + (2.0 / 3.0) * np.cross(d[k], d[k + 1]) for k in range(0, CONING_N, 2)]
     c3 = [d[k] + d[k + 1] + d[k + 2] + (9.0 / 20.0) * np.cross(d[k], d[k + 2])
           + (27.0 / 40.0) * np.cross(d[k + 1], d[k + 2] - d[k]) for k in range(0, CONING_N, 3)]
-    ends = [raw_sf(R.from_quat(r.as_quat()[None]))[0] for r in
-            (compose([euler_rv(a) for a in d]), compose(d))] + [q] + \
-           [raw_sf(R.from_quat(r.as_quat()[None]))[0] for r in (compose(c2), compose(c3))]
-    end_sf = raw_sf(R.from_quat(end.as_quat()[None]))[0]
-    vs_truth = [(R.from_quat(end.as_quat()[None]).inv() * from_sf_raw(e[None])).magnitude()[0] for e in ends]
+    ends = [raw_sf(compose([euler_rv(a) for a in d]))[0], raw_sf(compose(d))[0], q,
+            raw_sf(compose(c2))[0], raw_sf(compose(c3))[0]]
+    vs_truth = [(end.inv() * sf(e[None])).magnitude()[0] for e in ends]
     out = ["\n/* Classical coning: alpha 5 deg, f 37.3 Hz, phase 0.3, q0 130 deg about (1, 2, 3),\n"
            " * %d increments of 1 ms by quadrature; the start truth rounded to float (q0 for\n"
            " * vsr_att_init) and the end truth; each method's\n"
@@ -225,7 +218,7 @@ def coning():
     out.append("#define SCIPY_CONING_N %d\n" % CONING_N)
     out.append(c_array("scipy_coning_dth", d, 3))
     out.append(c_array("scipy_coning_start", start32, 4))
-    out.append(c_array_double("scipy_coning_end", end_sf, 4))
+    out.append(c_array_double("scipy_coning_end", raw_sf(end), 4))
     out.append(c_array_double("scipy_coning_alg", np.array(ends), 4))
     out.append(c_array_double("scipy_coning_alg_vs_truth", np.array(vs_truth), 1))
     return out
