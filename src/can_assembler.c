@@ -8,7 +8,8 @@
  * keyed by counter; their order is the counter distance from the last
  * emitted sample ("key"), so samples come out in sequence even when frames
  * of the next sample overtake the current one. A slot is given up
- * (incomplete) on timeout, under slot pressure, when a later sample has been
+ * (incomplete) on timeout, under slot pressure (the partial slot started
+ * longest ago goes), when a later sample has been
  * emitted, or when more than max_hold completed samples wait behind it.
  * FD: one frame is one sample; only duplicates are filtered here.
  * Time checks (backwards, gaps, wrap) are the node's (src/node.c). */
@@ -216,26 +217,30 @@ static int find_recent(const vsr_can_asm *a, uint8_t counter, uint64_t now)
     return -1;
 }
 
-/* A free slot for counter c: under pressure the slot with the smallest key
- * goes first (emitted if complete, else given up). */
+/* A free slot for counter c: under pressure the partial slot started
+ * longest ago is given up, the smaller key on a tie. In a stream that is the
+ * earliest sample; a stale or bogus TIME frame that opened a slot of its own
+ * goes before the sample now assembling. Complete slots are never pushed
+ * out: each waits for a partial one with a smaller key (release() leaves no
+ * other), so emitting it would break the counter order. */
 static vsr_can_slot *open_slot(vsr_can_asm *a, uint8_t counter, uint64_t now)
 {
     if (!a->have_ref) {
         a->ref_counter = (uint8_t)((counter + VSR_CAN_COUNTER_MOD - 1u) % VSR_CAN_COUNTER_MOD);
         a->have_ref = true;
     }
-    vsr_can_slot *victim = NULL;
+    vsr_can_slot *victim = &a->slot[0];   /* kept only if every slot were complete */
+    bool found = false;
     unsigned kv = 0;
     for (unsigned i = 0; i < VSR_CAN_ASM_SLOTS; i++) {
         vsr_can_slot *s = &a->slot[i];
         if (!s->used) { victim = s; break; }
+        if (slot_complete(s)) continue;
         unsigned k = key_of(a, s->s.counter);
-        if (victim == NULL || k < kv) { victim = s; kv = k; }
+        if (!found || s->first_rx_us < victim->first_rx_us ||
+            (s->first_rx_us == victim->first_rx_us && k < kv)) { victim = s; kv = k; found = true; }
     }
-    if (victim->used) {
-        if (slot_complete(victim)) emit_slot(a, victim, now);
-        else give_up(a, victim);
-    }
+    if (victim->used) give_up(a, victim);
     vsr_imu_sample_reset(&victim->s, VSR_IMU_RATE);   /* in place: no 88-byte temporary */
     victim->s.valid = 0;
     victim->s.counter = counter;

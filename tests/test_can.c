@@ -1125,6 +1125,77 @@ static void asm_slot_pressure(void)
     VT_CHECK(pop_seqs(seqs, 8) == 4 && st->incomplete_samples == 0 && seqs[0] == 2u && seqs[3] == 5u);
 }
 
+/* Slot pressure from stale TIME frames (versor-hostile's replays: old TIME
+ * frames whose counters no live sample has yet): a fifth one arriving while
+ * a sample is assembling pushes out the stale slot started longest ago, not
+ * the live sample, although that one has the smallest key. */
+static void asm_slot_pressure_stale(void)
+{
+    vsr_can_frame f0[4], live[4], stale[4][4];
+    uint32_t seqs[8];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f0, 0, (int)frames_of(100, 0, false, f0), 100);  /* the reference, out */
+    VT_CHECK(pop_seqs(NULL, 0) == 1);
+    for (int k = 0; k < 4; k++) frames_of(90u - (uint32_t)k, (uint8_t)(5 + k), false, stale[k]);
+    for (int k = 0; k < 3; k++) push_range(stale[k], 0, 1, 101u + (uint64_t)k);   /* counters 5, 6, 7 */
+    frames_of(101, 1, false, live);
+    push_range(live, 0, 2, 104);                                 /* TIME, GYRO of the live sample */
+    push_range(stale[3], 0, 1, 105);                             /* counter 8: the counter-5 slot goes */
+    push_range(live, 2, 3, 106);                                 /* ACCEL: complete */
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 101u);
+    VT_CHECK(st->incomplete_samples == 1 && st->incomplete_frames == 1 && st->frames_pending == 3 && balanced(st));
+    /* the oldest wherever its slot: counter 8 reused the first slot, so the
+     * counter-6 slot goes; then counter 7 completes, not held back by 6 */
+    vsr_can_frame s9[4], s10[4];
+    frames_of(86, 9, false, s9);
+    frames_of(85, 10, false, s10);
+    push_range(s9, 0, 1, 107);                                   /* the live sample's free slot */
+    push_range(s10, 0, 1, 108);
+    push_range(stale[2], 1, 3, 109);
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 88u && st->incomplete_samples == 2);
+
+    /* started at the same time: the smaller key goes, wherever its slot */
+    vsr_can_frame g[6][4];
+    static const uint8_t order[4] = { 3, 1, 4, 2 };
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    for (uint32_t k = 0; k < 6; k++) frames_of(k, (uint8_t)k, false, g[k]);
+    push_range(g[0], 0, 3, 100);
+    VT_CHECK(pop_seqs(NULL, 0) == 1);
+    for (int i = 0; i < 4; i++) push_range(g[order[i]], 0, 1, 200);
+    push_range(g[5], 0, 1, 200);                                 /* 1 given up */
+    for (int k = 2; k <= 5; k++) push_range(g[k], 1, 3, 210);
+    VT_CHECK(pop_seqs(seqs, 8) == 4 && seqs[0] == 2u && seqs[3] == 5u);
+    VT_CHECK(st->incomplete_samples == 1 && st->incomplete_frames == 1 && balanced(st));
+}
+
+/* Under slot pressure a complete sample is never pushed out ahead of the
+ * partial one it waits for: here the complete counter-2 sample is the
+ * oldest slot (counter 1 restarted with a new seq after it), and the
+ * partial counter-1 slot goes instead, so the output stays in counter order. */
+static void asm_slot_pressure_keeps_order(void)
+{
+    vsr_can_frame f[6][4], r1[4];
+    uint32_t seqs[8];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    for (uint32_t k = 0; k < 6; k++) frames_of(k, (uint8_t)k, false, f[k]);
+    frames_of(16, 1, false, r1);                                 /* counter 1 again, a new seq */
+    push_range(f[0], 0, 3, 100);
+    VT_CHECK(pop_seqs(NULL, 0) == 1);
+    push_range(f[1], 0, 1, 100);
+    push_range(f[2], 0, 3, 101);                                 /* complete, held behind 1 */
+    push_range(r1, 0, 1, 102);                                   /* 1 given up, a new partial 1 */
+    push_range(f[3], 0, 1, 103);
+    push_range(f[4], 0, 1, 104);
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(vsr_can_asm_ready(&A) == 0 && st->incomplete_samples == 1);
+    push_range(f[5], 0, 1, 105);                                 /* the partial 1 goes, 2 is released */
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 2u && st->incomplete_samples == 2);
+    push_range(r1, 1, 3, 106);                                   /* the rest of 1: too late */
+    for (int k = 3; k <= 5; k++) push_range(f[k], 1, 3, 107);
+    VT_CHECK(pop_seqs(seqs, 8) == 3 && seqs[0] == 3u && seqs[2] == 5u && balanced(st));
+}
+
 /* A TIME frame with a new seq for a counter whose slot is in use ends that
  * sample: emitted if complete (here held back), given up if not. */
 static void asm_new_sample_same_counter(void)
@@ -1307,6 +1378,8 @@ void suite_can(void)
     asm_held_beyond_max_hold();
     asm_release_before_next_frame();
     asm_slot_pressure();
+    asm_slot_pressure_stale();
+    asm_slot_pressure_keeps_order();
     asm_new_sample_same_counter();
     asm_slot_starts_clean();
     asm_key_order();

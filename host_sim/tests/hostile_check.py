@@ -88,18 +88,19 @@ for bus in ("classic", "fd"):
     eq("bad_counter", g(n, "node.bad_counter"), 0)
     replays = g(h, "hostile.replays")
     if bus == "classic":
-        # A stale TIME replay that lands while the genuine sample with the same
-        # 4-bit counter is assembling can take that sample down with it (the
-        # protocol cannot tell them apart: SECURITY.md). Which frames end up
-        # where is then timing, but the sum is exact: every replayed and every
-        # stream frame is a duplicate, part of an incomplete sample, pending,
-        # or used.
+        # Every replayed and every stream frame is a duplicate, part of an
+        # incomplete sample (a stale TIME frame's own slot), pending, or used;
+        # which one a replay ends in is timing, the sum is exact. A stale
+        # TIME frame never costs a stream sample: its counter is 7 ahead of
+        # the stream's (no live sample has it), the stream's own TIME with a
+        # new seq supersedes it, and when all four slots are in use the
+        # assembler gives up the slot started longest ago, a stale one, not
+        # the sample being assembled (until 2026-12 it gave up the smallest
+        # key, the live sample, about once in four runs: tests/test_can.c
+        # asm_slot_pressure_stale).
         landed = g(n, "node.duplicates") + g(n, "node.incomplete_frames") + pending
         eq("replayed + stream frames = duplicates + incomplete + pending + used", landed + g(n, "node.frames_used"),
            replays + g(s, "sim.frames_sent"))
-        collateral = g(n, "node.samples_lost")
-        check(bus, "stream samples lost to replay collisions <= 1 % of the stale replays + 1",
-              collateral <= g(h, "hostile.replays") // 100 + 1, f"({collateral})")
     else:
         eq("nothing pending (one frame a sample)", pending, 0)
         landed = g(n, "node.duplicates") + g(n, "node.dup_samples") + g(n, "node.time_backwards")
@@ -108,10 +109,12 @@ for bus in ("classic", "fd"):
     # every stream frame used (FD: a replayed frame that reached the node as a
     # sample is "used" by the assembler, then dropped as dup/backwards)
     lost = g(n, "node.samples_lost")
-    if bus != "classic":
+    if bus == "classic":
+        eq("every stream frame used", g(n, "node.frames_used"), g(s, "sim.frames_sent"))
+    else:
         eq("every stream frame used", g(n, "node.frames_used"),
            g(s, "sim.frames_sent") + g(n, "node.dup_samples") + g(n, "node.time_backwards"))
-        eq("samples lost", lost, 0)
+    eq("samples lost", lost, 0)
     eq("samples ok + lost = samples sent", g(n, "node.samples_ok") + lost, g(s, "sim.samples"))
     eq("records = samples ok", g(n, "node.records"), g(n, "node.samples_ok"))
     for k in ("node.numeric_faults", "node.att_rejected", "node.samples_invalid", "node.queue_overruns",
@@ -129,15 +132,11 @@ for bus in ("classic", "fd"):
     d = float("nan")
     if "node.q_last" in n and "ref.q_offline_node_last" in s:
         d = angle(quat(n["node.q_last"]), quat(s["ref.q_offline_node_last"]))
-    # exact when nothing was lost; a bridged lost sample costs at most its increment's curvature
+    # nothing lost: the same attitude to rounding (the node's own float steps)
     check(bus, "final attitude = the library node run offline on the stream alone",
-          d <= (1e-6 if lost == 0 else 1e-4), f"({d:.3g} rad, {lost} samples lost)")
-    # valid at the end; degraded only when a stream sample was lost (the classic
-    # replay collision above): the node reports DEGRADED for healthy_n samples
-    # after a bridged loss, so a loss among the last 20 samples ends degraded
+          d <= 1e-6, f"({d:.3g} rad)")
     st = n.get("node.status")
-    check(bus, "final status valid (degraded only after a lost sample)",
-          st == "valid" or (st == "degraded" and lost > 0), f"({st}, {lost} samples lost)")
+    check(bus, "final status valid", st == "valid", f"({st})")
     # the frame account on LCM: the last VERSOR_HEALTH the node published
     rep = vl.LogReport()
     health = []
