@@ -94,10 +94,10 @@ for bus in ("classic", "fd"):
         # TIME frame never costs a stream sample: its counter is 7 ahead of
         # the stream's (no live sample has it), the stream's own TIME with a
         # new seq supersedes it, and when all four slots are in use the
-        # assembler gives up the slot started longest ago, a stale one, not
-        # the sample being assembled (until 2026-12 it gave up the smallest
-        # key, the live sample, about once in four runs: tests/test_can.c
-        # asm_slot_pressure_stale).
+        # assembler gives up the partial slot started longest ago, a stale
+        # one, not the sample being assembled (it used to give up the
+        # smallest key, the live sample: one lost in about one run in four;
+        # tests/test_can.c asm_slot_pressure_stale).
         landed = g(n, "node.duplicates") + g(n, "node.incomplete_frames") + pending
         eq("replayed + stream frames = duplicates + incomplete + pending + used", landed + g(n, "node.frames_used"),
            replays + g(s, "sim.frames_sent"))
