@@ -29,7 +29,8 @@ check "vcan-run -- sh -c 'exit 7' returns 7 (got $rc, $(secs "$t" "$(now)") s)" 
 # vcan1 created there by host_sim/vm/netsetup.sh) run inside the VM, whose
 # Debian kernel has vcan: the path a Linux box with vcan takes, on a machine
 # without kernel CAN. The guest runs as root, so this is `unshare -n`; a
-# non-root caller's `unshare -rn` runs only on a host with vcan.
+# non-root caller's `unshare -rn` runs only on a host with vcan (the guest is
+# chrooted, and unshare(CLONE_NEWUSER) fails with EPERM in a chroot).
 run_inside() {   # run_inside MODE
   local mode=$1 token t rc n want
   local -a wrap=("$VR")
