@@ -176,3 +176,11 @@ double rq_dist_sign(vsr_quat q, rq ref)
     }
     return dp < dm ? dp : dm;
 }
+
+double rv_dist(vsr_vec3 a, rv b)
+{
+    double dx = fabs(a.x - b.x), dy = fabs(a.y - b.y), dz = fabs(a.z - b.z);
+    return dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz);
+}
+
+void ref_worst(double *w, double e) { if (!(e <= *w)) *w = e; }

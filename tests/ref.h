@@ -40,5 +40,9 @@ vsr_vec3 draw_unit_vec3(vt_rng *r);
 
 /* max over components of |q - ref| with the sign of ref chosen to match. */
 double rq_dist_sign(vsr_quat q, rq ref);
+/* max over components of |a - b|. */
+double rv_dist(vsr_vec3 a, rv b);
+/* *w = e when e is larger, or NaN (a NaN error is the worst). */
+void ref_worst(double *w, double e);
 
 #endif

@@ -310,15 +310,15 @@ static void test_vec3_bounds(void)
         double ref = rv_norm(d);
         double en = fabs((double)vsr_vec3_norm(v) - ref) / ref;
         vsr_vec3 u = vsr_vec3_normalize(v);
-        double ed = fmax(fabs(u.x - d.x / ref), fmax(fabs(u.y - d.y / ref), fabs(u.z - d.z / ref)));
+        double ed = rv_dist(u, (rv){ d.x / ref, d.y / ref, d.z / ref });
         vsr_vec3 a = draw_vec3(&r, 10.0), b = draw_vec3(&r, 0.1);
         rv ra = rv_of(a), rb = rv_of(b);
         rv rc = { ra.y * rb.z - ra.z * rb.y, ra.z * rb.x - ra.x * rb.z, ra.x * rb.y - ra.y * rb.x };
         vsr_vec3 c = vsr_vec3_cross(a, b);
-        double ec = fmax(fabs(c.x - rc.x), fmax(fabs(c.y - rc.y), fabs(c.z - rc.z))) / (rv_norm(ra) * rv_norm(rb));
-        if (!(en / EPS <= wn)) wn = en / EPS;
-        if (!(ed / EPS <= wd)) wd = ed / EPS;
-        if (!(ec / EPS <= wc)) wc = ec / EPS;
+        double ec = rv_dist(c, rc) / (rv_norm(ra) * rv_norm(rb));
+        ref_worst(&wn, en / EPS);
+        ref_worst(&wd, ed / EPS);
+        ref_worst(&wc, ec / EPS);
     }
     vt_measure("vec3_norm_err", wn, "eps rel");
     vt_measure("vec3_normalize_err", wd, "eps");

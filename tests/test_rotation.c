@@ -7,12 +7,6 @@
 #define N_RANDOM 10000
 #define PI 3.14159265358979323846
 
-static double vdist(vsr_vec3 a, rv b)
-{
-    double dx = fabs(a.x - b.x), dy = fabs(a.y - b.y), dz = fabs(a.z - b.z);
-    return dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz);
-}
-
 static void test_rotate(void)
 {
     vt_rng r = vt_rng_make(21);
@@ -24,8 +18,8 @@ static void test_rotate(void)
         /* the reference rotates by the float u's exact (slightly non-unit) value, normalised */
         rq ru = rq_normalize(rq_of(u));
         double nv = rv_norm(rv_of(v));
-        double e = vdist(vsr_quat_rotate(u, v), rq_rotate(ru, rv_of(v))) / nv;
-        double ei = vdist(vsr_quat_rotate_inv(u, v), rq_rotate(rq_conj(ru), rv_of(v))) / nv;
+        double e = rv_dist(vsr_quat_rotate(u, v), rq_rotate(ru, rv_of(v))) / nv;
+        double ei = rv_dist(vsr_quat_rotate_inv(u, v), rq_rotate(rq_conj(ru), rv_of(v))) / nv;
         if (e / EPS > worst) worst = e / EPS;
         if (ei / EPS > worst_inv) worst_inv = ei / EPS;
     }
@@ -297,13 +291,13 @@ static void test_rotvec(void)
         if (ef / EPS > wfrom) wfrom = ef / EPS;
         if (ev / EPS > wfrom) wfrom = ev / EPS;
         vsr_vec3 b = vsr_quat_to_rotvec(q);
-        double et = vdist(b, rv_of(a)) / na;
+        double et = rv_dist(b, rv_of(a)) / na;
         if (et / EPS > wrt) wrt = et / EPS;
         /* to_rotvec alone against the double inverse of the float quaternion */
         vsr_quat u = draw_unit_quat(&r);
         rv ref = rq_to_rotvec(rq_of(u));
         double nr = rv_norm(ref);
-        double eto = vdist(vsr_quat_to_rotvec(u), ref) / (nr > 1e-30 ? nr : 1);
+        double eto = rv_dist(vsr_quat_to_rotvec(u), ref) / (nr > 1e-30 ? nr : 1);
         if (eto / EPS > wto) wto = eto / EPS;
     }
     vt_measure("from_rotvec_err", wfrom, "eps rel");
@@ -540,7 +534,7 @@ static void test_rotvec_corners(void)
         vsr_vec3 a = vsr_vec3_scale(draw_unit_vec3(&r), (float)pow(10.0, vt_rng_uniform(&r, -6, log10(1.9e-3))));
         vsr_quat q = vsr_quat_from_rotvec(a);
         rv ref = rq_to_rotvec(rq_of(q));
-        double e = vdist(vsr_quat_to_rotvec(q), ref) / rv_norm(ref);
+        double e = rv_dist(vsr_quat_to_rotvec(q), ref) / rv_norm(ref);
         if (e / EPS > worst) worst = e / EPS;
     }
     vt_measure("to_rotvec_small_err", worst, "eps rel");
@@ -601,8 +595,8 @@ static void test_two_vectors_corners(void)
         rv fd = rv_of(f), td = rv_of(t);
         double nf = rv_norm(fd), nt = rv_norm(td);
         rv fu = { fd.x / nf, fd.y / nf, fd.z / nf }, tu = { td.x / nt, td.y / nt, td.z / nt };
-        double e = vdist(vsr_quat_rotate(q, rv_to_f(fu)), tu);
-        if (!(e <= worst)) worst = e;
+        double e = rv_dist(vsr_quat_rotate(q, rv_to_f(fu)), tu);
+        ref_worst(&worst, e);
     }
     VT_LE(worst, 4 * EPS);
 }
@@ -632,10 +626,10 @@ static void test_axis_angle_mat3_bounds(void)
         vsr_vec3 mv = vsr_mat3_mul_vec3(m1, v);
         double ref[3];
         for (int i = 0; i < 3; i++) ref[i] = (double)m1.m[i][0] * v.x + (double)m1.m[i][1] * v.y + (double)m1.m[i][2] * v.z;
-        double ev = fmax(fabs(mv.x - ref[0]), fmax(fabs(mv.y - ref[1]), fabs(mv.z - ref[2]))) / rv_norm(rv_of(v));
-        if (!(ea / EPS <= wa)) wa = ea / EPS;
-        if (!(em / EPS <= wm)) wm = em / EPS;
-        if (!(ev / EPS <= wv)) wv = ev / EPS;
+        double ev = rv_dist(mv, (rv){ ref[0], ref[1], ref[2] }) / rv_norm(rv_of(v));
+        ref_worst(&wa, ea / EPS);
+        ref_worst(&wm, em / EPS);
+        ref_worst(&wv, ev / EPS);
     }
     vt_measure("from_axis_angle_err", wa, "eps");
     vt_measure("mat3_mul_err", wm, "eps abs");
@@ -693,9 +687,9 @@ static void test_rotation_coverage_corners(void)
         for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
         vsr_quat qs = vsr_quat_from_mat3(sm), qa = vsr_quat_from_mat3(any);
         double es = rq_dist_sign(qs, rm_to_quat(rm_nearest_rotation(rmm)));
-        if (!(es / EPS <= wbig)) wbig = es / EPS;
+        ref_worst(&wbig, es / EPS);
         double e2 = fabs(rq_norm(rq_of(qa)) - 1.0);
-        if (!(e2 / EPS <= wunit)) wunit = e2 / EPS;
+        ref_worst(&wunit, e2 / EPS);
         if (!(qs.w >= 0.0f && qa.w >= 0.0f)) neg++;
     }
     vt_measure("from_mat3_scaled_rotation_err", wbig, "eps (s R, s in 1e+-30)");

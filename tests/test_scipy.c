@@ -97,8 +97,6 @@ static double qrel(vsr_quat q, const float r[4])
     return rq_dist_sign(q, ref) / rq_norm(ref);
 }
 
-static void worst(double *w, double e) { if (!(e <= *w)) *w = e; }   /* a NaN error is the worst */
-
 /* The algebra, the other conversions, interpolation, Q(phi) - 1, the
  * derivative, and the vector and matrix routines. */
 static void scipy_algebra(void)
@@ -109,42 +107,42 @@ static void scipy_algebra(void)
     for (int i = 0; i < REF_SCIPY_N; i++) {
         vsr_quat p = qa(scipy_p[i]), q = qa(scipy_q[i]);
         vsr_vec3 v = va(scipy_v[i]);
-        worst(&e_rinv, vmax(vsr_quat_rotate_inv(p, v), scipy_rotinv_pv[i], vsr_vec3_norm(v)));
-        worst(&e_ld, qdist(vsr_quat_ldiv(p, q), scipy_ldiv_pq[i]));
-        worst(&e_rd, qdist(vsr_quat_rdiv(p, q), scipy_rdiv_pq[i]));
+        ref_worst(&e_rinv, vmax(vsr_quat_rotate_inv(p, v), scipy_rotinv_pv[i], vsr_vec3_norm(v)));
+        ref_worst(&e_ld, qdist(vsr_quat_ldiv(p, q), scipy_ldiv_pq[i]));
+        ref_worst(&e_rd, qdist(vsr_quat_rdiv(p, q), scipy_rdiv_pq[i]));
         vsr_quat nu = qa(scipy_nu[i]), nu2 = qa(scipy_nu2[i]);
-        worst(&e_norm, fabs(vsr_quat_norm(nu) - scipy_norm_nu[i][0]) / scipy_norm_nu[i][0]);
-        worst(&e_nz, qrel_signed(vsr_quat_normalize(nu), scipy_normalize_nu[i]));
-        worst(&e_inv, qrel_signed(vsr_quat_inv(nu), scipy_inv_nu[i]));
-        worst(&e_ldn, qrel(vsr_quat_ldiv(nu, nu2), scipy_ldiv_nu[i]));
-        worst(&e_rdn, qrel(vsr_quat_rdiv(nu, nu2), scipy_rdiv_nu[i]));
-        worst(&e_ang, fabs(vsr_quat_angle(nu) - scipy_angle_nu[i][0]));
-        worst(&e_angb, fabs(vsr_quat_angle_between(nu, nu2) - scipy_angle_between_nu[i][0]));
-        worst(&e_aa, qdist(vsr_quat_from_axis_angle(va(scipy_axis[i]), scipy_axis_angle[i][0]), scipy_quat_of_axis_angle[i]));
+        ref_worst(&e_norm, fabs(vsr_quat_norm(nu) - scipy_norm_nu[i][0]) / scipy_norm_nu[i][0]);
+        ref_worst(&e_nz, qrel_signed(vsr_quat_normalize(nu), scipy_normalize_nu[i]));
+        ref_worst(&e_inv, qrel_signed(vsr_quat_inv(nu), scipy_inv_nu[i]));
+        ref_worst(&e_ldn, qrel(vsr_quat_ldiv(nu, nu2), scipy_ldiv_nu[i]));
+        ref_worst(&e_rdn, qrel(vsr_quat_rdiv(nu, nu2), scipy_rdiv_nu[i]));
+        ref_worst(&e_ang, fabs(vsr_quat_angle(nu) - scipy_angle_nu[i][0]));
+        ref_worst(&e_angb, fabs(vsr_quat_angle_between(nu, nu2) - scipy_angle_between_nu[i][0]));
+        ref_worst(&e_aa, qdist(vsr_quat_from_axis_angle(va(scipy_axis[i]), scipy_axis_angle[i][0]), scipy_quat_of_axis_angle[i]));
         double et = qdist(vsr_quat_from_two_vectors(va(scipy_tv_from[i]), va(scipy_tv_to[i])), scipy_quat_of_tv[i]);
-        worst(i < 160 ? &e_tv : i < 180 ? &e_tvpar : &e_tvanti, et);
-        worst(&e_nl, qdist(vsr_quat_nlerp(p, q, scipy_t[i][0]), scipy_nlerp_pq[i]));
+        ref_worst(i < 160 ? &e_tv : i < 180 ? &e_tvpar : &e_tvanti, et);
+        ref_worst(&e_nl, qdist(vsr_quat_nlerp(p, q, scipy_t[i][0]), scipy_nlerp_pq[i]));
         vsr_quat qs = vsr_quat_dot(p, q) < 0.0f ? vsr_quat_scale(q, -1.0f) : q;
         /* phi = t phi21 rounded to float: the point moves by half an ulp of phi at the most */
-        worst(&e_seed, qdist(vsr_quat_interp_seed(p, qs, scipy_seed_phi[i][0]), scipy_slerp_pq[i]));
+        ref_worst(&e_seed, qdist(vsr_quat_interp_seed(p, qs, scipy_seed_phi[i][0]), scipy_slerp_pq[i]));
         vsr_quat x = vsr_rotvec_expm1(va(scipy_expm1_in[i]));
         const float *xr = scipy_expm1[i];
-        worst(&e_xw, fabs(x.w - xr[0]) / fabs(xr[0]));
-        worst(&e_xv, vmax(vsr_quat_ve(x), xr + 1, rv_norm(rv_of(va(xr + 1)))));
-        worst(&e_der, qrel_signed(vsr_quat_deriv(p, v), scipy_deriv_pv[i]));
+        ref_worst(&e_xw, fabs(x.w - xr[0]) / fabs(xr[0]));
+        ref_worst(&e_xv, vmax(vsr_quat_ve(x), xr + 1, rv_norm(rv_of(va(xr + 1)))));
+        ref_worst(&e_der, qrel_signed(vsr_quat_deriv(p, v), scipy_deriv_pv[i]));
         vsr_vec3 vn = va(scipy_vn[i]);
-        worst(&e_vn, fabs(vsr_vec3_norm(vn) - scipy_vnorm[i][0]) / scipy_vnorm[i][0]);
-        worst(&e_vz, vmax(vsr_vec3_normalize(vn), scipy_vnormalize[i], 1.0));
+        ref_worst(&e_vn, fabs(vsr_vec3_norm(vn) - scipy_vnorm[i][0]) / scipy_vnorm[i][0]);
+        ref_worst(&e_vz, vmax(vsr_vec3_normalize(vn), scipy_vnormalize[i], 1.0));
         vsr_vec3 w = va(scipy_w[i]);
-        worst(&e_cr, vmax(vsr_vec3_cross(v, w), scipy_cross_vw[i], vsr_vec3_norm(v) * vsr_vec3_norm(w)));
+        ref_worst(&e_cr, vmax(vsr_vec3_cross(v, w), scipy_cross_vw[i], vsr_vec3_norm(v) * vsr_vec3_norm(w)));
         vsr_mat3 m, m1;
         for (int k = 0; k < 9; k++) {
             m.m[k / 3][k % 3] = scipy_mat_p[i][k];
             m1.m[k / 3][k % 3] = scipy_mat_p[(i + 1) % REF_SCIPY_N][k];
         }
         vsr_mat3 mm = vsr_mat3_mul(m, m1);
-        for (int k = 0; k < 9; k++) worst(&e_mm, fabs(mm.m[k / 3][k % 3] - scipy_mat_pp1[i][k]));
-        worst(&e_mv, vmax(vsr_mat3_mul_vec3(m, w), scipy_mat_w[i], vsr_vec3_norm(w)));
+        for (int k = 0; k < 9; k++) ref_worst(&e_mm, fabs(mm.m[k / 3][k % 3] - scipy_mat_pp1[i][k]));
+        ref_worst(&e_mv, vmax(vsr_mat3_mul_vec3(m, w), scipy_mat_w[i], vsr_vec3_norm(w)));
     }
     vt_measure("rotate_inv_vs_scipy", e_rinv / EPS, "eps rel to norm(v)");
     vt_measure("ldiv_vs_scipy", e_ld / EPS, "eps");

@@ -101,19 +101,17 @@ for bus in ("classic", "fd"):
         landed = g(n, "node.duplicates") + g(n, "node.incomplete_frames") + pending
         eq("replayed + stream frames = duplicates + incomplete + pending + used", landed + g(n, "node.frames_used"),
            replays + g(s, "sim.frames_sent"))
+        eq("every stream frame used", g(n, "node.frames_used"), g(s, "sim.frames_sent"))
     else:
         eq("nothing pending (one frame a sample)", pending, 0)
         landed = g(n, "node.duplicates") + g(n, "node.dup_samples") + g(n, "node.time_backwards")
         eq("duplicates + duplicate samples + time backwards = replays", landed, replays)
-    # the valid stream is intact
-    # every stream frame used (FD: a replayed frame that reached the node as a
-    # sample is "used" by the assembler, then dropped as dup/backwards)
-    lost = g(n, "node.samples_lost")
-    if bus == "classic":
-        eq("every stream frame used", g(n, "node.frames_used"), g(s, "sim.frames_sent"))
-    else:
+        # a replayed frame that reached the node as a sample is "used" by the
+        # assembler, then dropped as dup/backwards
         eq("every stream frame used", g(n, "node.frames_used"),
            g(s, "sim.frames_sent") + g(n, "node.dup_samples") + g(n, "node.time_backwards"))
+    # the valid stream is intact
+    lost = g(n, "node.samples_lost")
     eq("samples lost", lost, 0)
     eq("samples ok + lost = samples sent", g(n, "node.samples_ok") + lost, g(s, "sim.samples"))
     eq("records = samples ok", g(n, "node.records"), g(n, "node.samples_ok"))
