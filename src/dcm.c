@@ -5,8 +5,13 @@
 #include <math.h>
 #include <stdint.h>
 
-/* Enough for a defect (|M^T M - I|) of 0.1 to converge to float precision. */
+/* Enough for a defect (|M^T M - I|) of 0.1 to converge to float precision;
+ * an M the power steps do not settle goes to the Jacobi sweeps. */
 #define FROM_MAT3_MAX_STEPS 8
+/* Cyclic Jacobi sweeps on the 4 x 4 K + I: quadratic convergence, float
+ * precision in 4 or 5; they stop once the off-diagonal part is at rounding. */
+#define FROM_MAT3_JACOBI_SWEEPS 10
+#define FROM_MAT3_JACOBI_OFF 1e-14f
 /* Relative size of the part of (K + I) q not along q below which the step
  * is taken as converged (rounding in K alone reaches ~1e-6). */
 #define FROM_MAT3_RESIDUAL 4e-6f
@@ -79,7 +84,10 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u)
 
 /* Bar-Itzhack's K + I of M, symmetric: the diagonal kw..kz, the skew parts
  * a, b, c (row w) and the symmetric parts d, e, f. Eigenvalues 4, 0, 0, 0 for
- * an orthogonal M, whose K + I = 4 q q^T. */
+ * an orthogonal M, whose K + I = 4 q q^T; the largest one's eigenvector is the
+ * quaternion of the nearest rotation for any M (Davenport's q-method). The
+ * squares of its eigenvalues sum to |K + I|_F^2 = 4 |M|_F^2 + 4 (each entry
+ * of M enters four entries of K + I with signs whose cross terms cancel). */
 typedef struct { float kw, kx, ky, kz, a, b, c, d, e, f; } bar_itzhack;
 
 static inline bar_itzhack bi_of(const vsr_mat3 *M)
@@ -101,6 +109,27 @@ static inline vsr_quat bi_mul(const bar_itzhack *k, vsr_quat q)
                          k->a * q.w + k->kx * q.x + k->d * q.y + k->e * q.z,
                          k->b * q.w + k->d * q.x + k->ky * q.y + k->f * q.z,
                          k->c * q.w + k->e * q.x + k->f * q.y + k->kz * q.z);
+}
+
+/* |M|_F^2 */
+static inline float frob2(const vsr_mat3 *M)
+{
+    float s = 0.0f;
+    for (int i = 0; i < 9; i++) s += M->m[i / 3][i % 3] * M->m[i / 3][i % 3];
+    return s;
+}
+
+/* The other three eigenvalues mu of K + I once lambda's eigenvector is found:
+ * their squares sum to 4 mm + 4 - lambda^2 (mm = |M|_F^2). Being an
+ * eigenvector is not enough: M = 7/6 J - 1/2 I (J all ones) has the exact
+ * eigenvector (3, 0, 0, 0) in its w column, eigenvalue 3, and its nearest
+ * rotation is pi about (1, 1, 1), eigenvalue 5. The fast path asks for
+ * sum mu^2 <= lambda^2 / 1024 (every |mu| <= lambda / 32; a rotation's are 0):
+ * lambda is then the largest, and a start within angle d of its eigenvector
+ * ends the step within d |mu| / (lambda - |mu|) <= d / 31 of it. */
+static inline bool nearly_rank_one(float mm, float num, float den)
+{
+    return (4.0f * mm + 4.0f) * (den * den) <= (1.0f + 0x1p-10f) * (num * num);
 }
 
 /* sum |s p_i - t q_i|: zero when p is parallel to q (p = (t / s) q). */
@@ -125,51 +154,103 @@ static inline vsr_quat shepperd_column(const bar_itzhack *k, bool largest, float
     return vsr_quat_make(k->c, k->e, k->f, k->kz);
 }
 
-/* c M with c > 0 making |c M|_F = sqrt(3), a rotation's: the same nearest
+/* S = c M with c > 0 making |S|_F = sqrt(3), a rotation's: the same nearest
  * rotation (R of the polar factor R P), and the scale at which K + I has the
  * eigenvalue gap of a rotation (4 against 0 for any positive multiple of
  * one). Rescaled by a power of two first, so that the sum of squares neither
- * overflows nor underflows. A zero or non-finite M is returned as it is. */
-static vsr_mat3 rotation_scale(const vsr_mat3 *M)
+ * overflows nor underflows. False for a zero or non-finite M. */
+static bool rotation_scale(const vsr_mat3 *M, vsr_mat3 *S)
 {
     float mx = 0.0f;
-    for (int i = 0; i < 9; i++) mx = fmaxf(mx, fabsf(M->m[i / 3][i % 3]));
-    if (!(mx > 0.0f && mx <= FLT_MAX)) return *M;
+    for (int i = 0; i < 9; i++) mx = fmaxf(mx, fabsf(M->m[i / 3][i % 3]));   /* fmaxf skips a NaN: ss catches it */
+    if (!(mx > 0.0f && mx <= FLT_MAX)) return false;
     int e;
     (void)frexpf(mx, &e);
-    vsr_mat3 S;
     float ss = 0.0f;
     for (int i = 0; i < 9; i++) {
         float v = ldexpf(M->m[i / 3][i % 3], -e);   /* |v| < 1; exact unless below 2^-126 of the largest */
-        S.m[i / 3][i % 3] = v;
+        S->m[i / 3][i % 3] = v;
         ss += v * v;
     }
-    float c = sqrtf(3.0f / ss);                      /* ss in [1/4, 9) */
-    for (int i = 0; i < 9; i++) S.m[i / 3][i % 3] *= c;
-    return S;
+    if (!(ss <= 9.0f)) return false;                 /* ss in [1/4, 9), or NaN */
+    float c = sqrtf(3.0f / ss);
+    for (int i = 0; i < 9; i++) S->m[i / 3][i % 3] *= c;
+    return true;
 }
 
-/* Power steps q <- (K + I) q from Shepperd's column until the part of the
- * product not along q is at rounding level: the dominant eigenvector, the
- * quaternion of the nearest rotation (Frobenius), the error shrinking by
- * about the defect each step; at most FROM_MAT3_MAX_STEPS. Only a
- * non-orthogonal M, or a zero, non-finite or extreme one, comes here; it is
- * brought to a rotation's scale first (any multiple of a rotation then
- * converges at once, and the check cannot overflow). */
+/* The eigenvector of the largest eigenvalue of the symmetric A = K + I by
+ * cyclic Jacobi rotations (A <- J^T A J zeroes a_pq, V <- V J collects the
+ * eigenvectors): every eigenpair, whatever the start, for the M the power
+ * steps cannot settle or certify (far from any rotation). A is at rotation
+ * scale (|A|_F^2 = 16). Unit (V orthogonal, normalised once more). */
+VSR_COLD static vsr_quat jacobi_largest(const bar_itzhack *k)
+{
+    float a[4][4] = { { k->kw, k->a, k->b, k->c }, { k->a, k->kx, k->d, k->e },
+                      { k->b, k->d, k->ky, k->f }, { k->c, k->e, k->f, k->kz } };
+    float v[4][4] = { { 1, 0, 0, 0 }, { 0, 1, 0, 0 }, { 0, 0, 1, 0 }, { 0, 0, 0, 1 } };
+    for (int sweep = 0; sweep < FROM_MAT3_JACOBI_SWEEPS; sweep++) {
+        float off = 0.0f;
+        for (int i = 0; i < 3; i++) for (int j = i + 1; j < 4; j++) off += a[i][j] * a[i][j];
+        if (!(off > FROM_MAT3_JACOBI_OFF)) break;
+        for (int p = 0; p < 3; p++) {
+            for (int q = p + 1; q < 4; q++) {
+                float apq = a[p][q];
+                if (!(fabsf(apq) > 0.0f)) continue;
+                /* t = tan of the angle that zeroes a_pq, the smaller root
+                 * (|t| <= 1); a theta too large to square gives t = 0 */
+                float theta = (a[q][q] - a[p][p]) / (2.0f * apq);
+                float t = 1.0f / (fabsf(theta) + sqrtf(theta * theta + 1.0f));
+                if (theta < 0.0f) t = -t;
+                float c = 1.0f / sqrtf(t * t + 1.0f), s = t * c;
+                for (int r = 0; r < 4; r++) {
+                    float x = a[r][p], y = a[r][q];
+                    a[r][p] = c * x - s * y; a[r][q] = s * x + c * y;
+                }
+                for (int r = 0; r < 4; r++) {
+                    float x = a[p][r], y = a[q][r];
+                    a[p][r] = c * x - s * y; a[q][r] = s * x + c * y;
+                }
+                for (int r = 0; r < 4; r++) {
+                    float x = v[r][p], y = v[r][q];
+                    v[r][p] = c * x - s * y; v[r][q] = s * x + c * y;
+                }
+            }
+        }
+    }
+    int best = 0;
+    for (int i = 1; i < 4; i++) if (a[i][i] > a[best][best]) best = i;
+    return vsr_quat_normalize(vsr_quat_make(v[0][best], v[1][best], v[2][best], v[3][best]));
+}
+
+/* Power steps q <- (K + I) q from Shepperd's column (normalised) towards the
+ * eigenvector of the largest eigenvalue, the quaternion of the nearest
+ * rotation (Frobenius); at most FROM_MAT3_MAX_STEPS. Only a non-orthogonal M,
+ * or a zero, non-finite or extreme one, comes here; it is brought to a
+ * rotation's scale first (any multiple of a rotation then converges at once,
+ * and nothing can overflow). A step whose start was within angle d of the
+ * eigenvector of lambda = q.p ends within d mu / (lambda - mu), mu =
+ * sqrt(16 - lambda^2) bounding the other eigenvalues, and d <= rho lambda /
+ * (lambda - mu) for the part rho of p not along q: accepted once that is
+ * within 2^-22 (for an M near a rotation, mu ~ its defect: a step or two).
+ * Otherwise (far from any rotation: a small or uncertain gap, or a start
+ * that is an eigenvector of another eigenvalue, where the steps would stay)
+ * the Jacobi sweeps decide. */
 VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see types.h */
 {
-    vsr_mat3 S = rotation_scale(M);
+    vsr_mat3 S;
+    if (!rotation_scale(M, &S)) return vsr_quat_identity();   /* zero or non-finite M */
     bar_itzhack k = bi_of(&S);
-    float kk;
-    vsr_quat q = shepperd_column(&k, true, &kk);
+    float kk, all = 4.0f * frob2(&S) + 4.0f;                   /* |K + I|_F^2, 16 to rounding */
+    vsr_quat q = vsr_quat_normalize(shepperd_column(&k, true, &kk));
     for (int it = 0; it < FROM_MAT3_MAX_STEPS; it++) {
         vsr_quat p = bi_mul(&k, q);
-        float pq = vsr_quat_dot(p, q), qq = vsr_quat_dot(q, q);
-        float res = off_axis(p, qq, q, pq);
-        q = vsr_quat_normalize(p);           /* zero or non-finite M -> identity */
-        if (!(res > FROM_MAT3_RESIDUAL * pq * qq)) break;   /* NaN stops too */
+        float lambda = vsr_quat_dot(p, q);
+        float rho = off_axis(p, 1.0f, q, lambda);              /* |q| = 1 */
+        float mu = sqrtf(fmaxf(all - lambda * lambda, 0.0f));
+        q = vsr_quat_normalize(p);
+        if (lambda > mu && rho * mu <= 0x1p-22f * (lambda - mu) * lambda) return q;
     }
-    return q;
+    return jacobi_largest(&k);
 }
 
 vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
@@ -182,17 +263,15 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
      * (col is row k of the symmetric K + I), so kk p - pk col, zero for an
      * eigenvector, says cheaply whether p is done: at rounding level for an
      * orthogonal M, which then costs this one step and a square root. Its
-     * eigenvalue pk / kk (4 for a rotation) must also exceed 2: an M within
-     * Frobenius distance 1 of a rotation has one eigenvalue above 2 and the
-     * others below (||K + I - 4 q q^T||_2 <= 2 ||M - R||_F), so the column is
-     * the dominant eigenvector, not another one. |p|^2 needs no lower limit
-     * for the fast 1/|p|: |p|^2 >= p_k^2 = pk^2 >= kk^4 >= 1. */
+     * eigenvalue pk / kk (4 for a rotation) must also be the largest by far
+     * (nearly_rank_one()). |p|^2 needs no lower limit for the fast 1/|p|:
+     * |p|^2 >= p_k^2 = pk^2 >= kk^4 >= 1. */
     vsr_quat p = bi_mul(&k, col);
     float pk = vsr_quat_dot(col, col);
     float res = off_axis(p, kk, col, pk);
     float pp = vsr_quat_dot(p, p);
     float r;
-    if (res <= FROM_MAT3_RESIDUAL * kk * pk && pk > 2.0f * kk && pp <= VSR_QUAT_FAST_MAX) {
+    if (res <= FROM_MAT3_RESIDUAL * kk * pk && nearly_rank_one(frob2(&M), pk, kk) && pp <= VSR_QUAT_FAST_MAX) {
         r = sqrtf(pp) * (1.0f / pp);   /* 1/|p|: independent operations, as in vsr_quat_normalize */
     } else {
         p = power_steps(&M);           /* non-orthogonal, zero, non-finite or extreme M: unit */

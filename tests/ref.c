@@ -89,6 +89,56 @@ rm rm_nearest_rotation(rm m)
     return m;
 }
 
+/* The quaternion maximising tr(R(q)^T M) (the nearest rotation in the
+ * Frobenius norm, for any M, det < 0 included): the eigenvector of the
+ * largest eigenvalue of Davenport's symmetric K, found by cyclic Jacobi
+ * rotations run to double rounding. */
+rq rm_nearest_quat(rm M, double *gap)
+{
+    const double (*m)[3] = M.m;
+    double a[4][4] = {
+        { m[0][0] + m[1][1] + m[2][2], m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1] },
+        { m[2][1] - m[1][2], m[0][0] - m[1][1] - m[2][2], m[0][1] + m[1][0], m[0][2] + m[2][0] },
+        { m[0][2] - m[2][0], m[0][1] + m[1][0], m[1][1] - m[0][0] - m[2][2], m[1][2] + m[2][1] },
+        { m[1][0] - m[0][1], m[0][2] + m[2][0], m[1][2] + m[2][1], m[2][2] - m[0][0] - m[1][1] } };
+    double v[4][4] = { { 1, 0, 0, 0 }, { 0, 1, 0, 0 }, { 0, 0, 1, 0 }, { 0, 0, 0, 1 } };
+    for (int sweep = 0; sweep < 50; sweep++) {
+        double off = 0, all = 0;
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) { all += a[i][j] * a[i][j]; if (i != j) off += a[i][j] * a[i][j]; }
+        if (off <= 1e-34 * all) break;
+        for (int p = 0; p < 4; p++)
+            for (int q = p + 1; q < 4; q++) {
+                if (a[p][q] == 0) continue;
+                double th = 0.5 * atan2(2 * a[p][q], a[q][q] - a[p][p]);   /* zeroes a_pq */
+                double c = cos(th), s = sin(th);
+                for (int r = 0; r < 4; r++) {
+                    double x = a[r][p], y = a[r][q];
+                    a[r][p] = c * x - s * y; a[r][q] = s * x + c * y;
+                }
+                for (int r = 0; r < 4; r++) {
+                    double x = a[p][r], y = a[q][r];
+                    a[p][r] = c * x - s * y; a[q][r] = s * x + c * y;
+                }
+                for (int r = 0; r < 4; r++) {
+                    double x = v[r][p], y = v[r][q];
+                    v[r][p] = c * x - s * y; v[r][q] = s * x + c * y;
+                }
+            }
+    }
+    int b = 0;
+    for (int i = 1; i < 4; i++) if (a[i][i] > a[b][b]) b = i;
+    double second = -INFINITY, least = INFINITY;
+    for (int i = 0; i < 4; i++) {
+        if (i != b && a[i][i] > second) second = a[i][i];
+        if (a[i][i] < least) least = a[i][i];
+    }
+    if (gap) *gap = a[b][b] > least ? (a[b][b] - second) / (a[b][b] - least) : 0.0;
+    rq q = { v[0][b], v[1][b], v[2][b], v[3][b] };
+    q = rq_normalize(q);
+    return q.w < 0 ? rq_scale(q, -1.0) : q;
+}
+
 rq rv_to_quat(rv a)
 {
     double n = rv_norm(a);

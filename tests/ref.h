@@ -25,6 +25,8 @@ rv   rq_rotate(rq u, rv v);               /* u v conj(u) as two full products */
 rm   rq_to_mat(rq u);                     /* columns = rotated basis vectors */
 rq   rm_to_quat(rm m);                    /* via the eigen-free Shepperd in double */
 rm   rm_nearest_rotation(rm m);           /* polar factor by Newton iteration */
+rq   rm_nearest_quat(rm m, double *gap);  /* nearest rotation of any M (Davenport's K by Jacobi), w >= 0;
+                                             gap: (l1 - l2) / (l1 - l4) of K's eigenvalues l1 >= .. >= l4 */
 rq   rv_to_quat(rv a);                    /* seed Q(a) */
 rv   rq_to_rotvec(rq u);                  /* seed Q^-1(u), |a| <= pi */
 rq   re_to_quat(double roll, double pitch, double yaw);   /* Rz Ry Rx as products */

@@ -189,13 +189,77 @@ static void test_dcm_non_orthogonal(void)
      * 1.5 against 3): the nearest rotation is pi about x. */
     vsr_mat3 sym = { { { 1.25f, 0, 0 }, { 0, -0.375f, 0 }, { 0, 0, -0.375f } } };
     vsr_quat qs = vsr_quat_from_mat3(sym);
-    VT_CHECK(fabsf(qs.x) == 1.0f && qs.w == 0.0f && qs.y == 0.0f && qs.z == 0.0f);
+    VT_NEAR(fabsf(qs.x), 1, 2 * EPS);
+    VT_CHECK(qs.w == 0.0f && qs.y == 0.0f && qs.z == 0.0f);
     /* garbage: zero and NaN matrices give the identity */
     vsr_mat3 z = { { { 0 } } };
     vsr_quat qz = vsr_quat_from_mat3(z);
     VT_CHECK(qz.w >= 1.0f && qz.x <= 0.0f && qz.x >= 0.0f);
     vsr_mat3 nn = { { { NAN, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } } };
     VT_CHECK(vsr_quat_is_finite(vsr_quat_from_mat3(nn)));
+}
+
+/* Far from any rotation (entries uniform in [-1, 1], symmetric, diagonal,
+ * a rotation plus noise of 0.5; det < 0 too): still the nearest rotation,
+ * against Davenport's K solved in double. The error of an eigenvector grows
+ * as the gap to the next eigenvalue shrinks, so it is measured times the gap
+ * (relative to the spread of the eigenvalues). Before 2026-12-14 one of
+ * these M in five came out wrong (up to a half turn): an exact eigenvector
+ * of another eigenvalue in Shepperd's column passed the fast path, or
+ * started the power steps, which stayed on it; or 8 steps did not settle. */
+static void test_dcm_far(void)
+{
+    /* 7/6 J - 1/2 I (J all ones): the w column of K + I, (3, 0, 0, 0), is an
+     * exact eigenvector (eigenvalue 3); the nearest rotation is pi about
+     * (1, 1, 1) (eigenvalue 5) */
+    float h = 7.0f / 6.0f, d = 2.0f / 3.0f;
+    vsr_mat3 sj = { { { d, h, h }, { h, d, h }, { h, h, d } } };
+    vsr_quat q = vsr_quat_from_mat3(sj);
+    VT_LE(fabs(q.w), EPS);
+    VT_NEAR(q.x, 1 / sqrt(3.0), 2 * EPS);
+    VT_NEAR(q.y, 1 / sqrt(3.0), 2 * EPS);
+    VT_NEAR(q.z, 1 / sqrt(3.0), 2 * EPS);
+    /* diag(4, -1/2, -1/2): the w column (4, 0, 0, 0) an eigenvector of
+     * eigenvalue 4, as a rotation's; the x column's 6 is the largest: pi about x */
+    vsr_mat3 dg = { { { 4, 0, 0 }, { 0, -0.5f, 0 }, { 0, 0, -0.5f } } };
+    q = vsr_quat_from_mat3(dg);
+    VT_NEAR(q.x, 1, 2 * EPS);
+    VT_CHECK(q.w == 0.0f && q.y == 0.0f && q.z == 0.0f);
+    vt_rng r = vt_rng_make(41);
+    double werr = 0, wunit = 0;
+    int neg = 0, ndet = 0;
+    for (int n = 0; n < 4000; n++) {
+        vsr_mat3 m;
+        if (n % 4 == 3) m = vsr_quat_to_mat3(draw_unit_quat(&r));
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                float u = (float)vt_rng_uniform(&r, -1, 1);
+                switch (n % 4) {
+                case 0: m.m[i][j] = u; break;
+                case 1: if (j >= i) m.m[i][j] = m.m[j][i] = u; break;
+                case 2: m.m[i][j] = i == j ? 3 * u + 1 : 0.0f; break;
+                default: m.m[i][j] += 0.5f * u; break;
+                }
+            }
+        rm rmm;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        double gap;
+        rq ref = rm_nearest_quat(rmm, &gap);
+        q = vsr_quat_from_mat3(m);
+        ref_worst(&werr, rq_dist_sign(q, ref) * gap / EPS);
+        ref_worst(&wunit, fabs(rq_norm(rq_of(q)) - 1.0) / EPS);
+        if (!(q.w >= 0.0f)) neg++;
+        double det = rmm.m[0][0] * (rmm.m[1][1] * rmm.m[2][2] - rmm.m[1][2] * rmm.m[2][1])
+                   - rmm.m[0][1] * (rmm.m[1][0] * rmm.m[2][2] - rmm.m[1][2] * rmm.m[2][0])
+                   + rmm.m[0][2] * (rmm.m[1][0] * rmm.m[2][1] - rmm.m[1][1] * rmm.m[2][0]);
+        if (det < 0) ndet++;
+    }
+    vt_measure("from_mat3_far_err_times_gap", werr, "eps");
+    vt_measure("from_mat3_far_unit_err", wunit, "eps");
+    VT_LE(werr, 4);
+    VT_LE(wunit, 2);
+    VT_CHECK(neg == 0);
+    VT_CHECK(ndet > 500);   /* the draw does reach det < 0 */
 }
 
 /* Shepperd alone, for an orthonormal M: the same bound as from_mat3 over
@@ -706,6 +770,7 @@ void suite_rotation(void)
     test_dcm();
     test_dcm_near_pi();
     test_dcm_non_orthogonal();
+    test_dcm_far();
     test_dcm_orthonormal();
     test_rotvec();
     test_axis_angle_mat3_bounds();

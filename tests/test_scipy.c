@@ -228,9 +228,26 @@ static void scipy_coning(void)
     }
 }
 
+/* from_mat3 of matrices far from any rotation (random, symmetric, diagonal,
+ * a rotation plus noise of 0.5): the nearest rotation, scipy's SVD
+ * orthogonalisation (det > 0) or numpy's eigh of Davenport's K (det < 0).
+ * Measured times the eigenvalue gap, as in test_rotation's test_dcm_far. */
+static void scipy_far(void)
+{
+    double worst = 0;
+    for (int i = 0; i < REF_SCIPY_FAR_N; i++) {
+        vsr_mat3 m;
+        for (int k = 0; k < 9; k++) m.m[k / 3][k % 3] = scipy_far_m[i][k];
+        ref_worst(&worst, qdist(vsr_quat_from_mat3(m), scipy_far_q[i]) * scipy_far_gap[i][0] / EPS);
+    }
+    vt_measure("from_mat3_far_err_times_gap", worst, "eps");
+    VT_LE(worst, 4.5);
+}
+
 void suite_scipy(void)
 {
     scipy_rotations();
     scipy_algebra();
     scipy_coning();
+    scipy_far();
 }

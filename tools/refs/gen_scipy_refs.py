@@ -224,6 +224,39 @@ def coning():
     return out
 
 
+def far_mats(n=256):
+    """Matrices far from any rotation and their nearest rotation (Frobenius):
+    scipy's from_matrix (SVD orthogonalisation) where det > 0, which is all it
+    takes; numpy's eigh of Davenport's K where det < 0. The gap is (l1 - l2) /
+    (l1 - l4) of K's eigenvalues (an eigenvector's error grows as it shrinks).
+    Its own generator, so that the arrays above do not change."""
+    g = np.random.default_rng(20261214)
+    ms, qs, gaps = [], [], []
+    for i in range(n):
+        u = g.uniform(-1, 1, (3, 3))
+        if i % 4 == 0:
+            m = u
+        elif i % 4 == 1:
+            m = np.triu(u) + np.triu(u, 1).T
+        elif i % 4 == 2:
+            m = np.diag(3 * np.diag(u) + 1)
+        else:
+            m = R.from_quat(g.normal(size=4)).as_matrix() + 0.5 * u
+        m = f32(m)
+        k = np.array([[m[0, 0] + m[1, 1] + m[2, 2], m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]],
+                      [m[2, 1] - m[1, 2], m[0, 0] - m[1, 1] - m[2, 2], m[0, 1] + m[1, 0], m[0, 2] + m[2, 0]],
+                      [m[0, 2] - m[2, 0], m[0, 1] + m[1, 0], m[1, 1] - m[0, 0] - m[2, 2], m[1, 2] + m[2, 1]],
+                      [m[1, 0] - m[0, 1], m[0, 2] + m[2, 0], m[1, 2] + m[2, 1], m[2, 2] - m[0, 0] - m[1, 1]]])
+        lam, vec = np.linalg.eigh(k)
+        if np.linalg.det(m) > 0:
+            q = to_sf(R.from_matrix(m))[0]
+        else:
+            q = vec[:, -1] * (1 if vec[0, -1] >= 0 else -1)
+        ms.append(m.ravel()); qs.append(q); gaps.append((lam[-1] - lam[-2]) / (lam[-1] - lam[0]))
+    return [c_array("scipy_far_m", np.array(ms), 9), c_array("scipy_far_q", np.array(qs), 4),
+            c_array("scipy_far_gap", np.array(gaps), 1), "#define REF_SCIPY_FAR_N %d\n" % n]
+
+
 def main():
     out = []
     p, q = unit_quats(N), unit_quats(N)
@@ -265,6 +298,7 @@ def main():
     out.append(c_array("scipy_slerp_pq", sl, 4))
     out.extend(algebra(p, q, v, t))
     out.extend(coning())
+    out.extend(far_mats())
     out.append("\n#endif\n")
     sys.stdout.write("".join(out))
 
