@@ -129,7 +129,7 @@ static inline float frob2(const vsr_mat3 *M)
  * ends the step within d |mu| / (lambda - |mu|) <= d / 31 of it. */
 static inline bool nearly_rank_one(float mm, float num, float den)
 {
-    return (4.0f * mm + 4.0f) * (den * den) <= (1.0f + 0x1p-10f) * (num * num);
+    return (4.0f * mm + 4.0f) * (den * den) < (1.0f + 0x1p-10f) * (num * num);   /* inf < inf fails */
 }
 
 /* sum |s p_i - t q_i|: zero when p is parallel to q (p = (t / s) q). */
@@ -231,7 +231,7 @@ VSR_COLD static vsr_quat jacobi_largest(const bar_itzhack *k)
  * eigenvector of lambda = q.p ends within d mu / (lambda - mu), mu =
  * sqrt(16 - lambda^2) bounding the other eigenvalues, and d <= rho lambda /
  * (lambda - mu) for the part rho of p not along q: accepted once that is
- * within 2^-22 (for an M near a rotation, mu ~ its defect: a step or two).
+ * within 2^-24 (for an M near a rotation, mu ~ its defect: a step or two).
  * Otherwise (far from any rotation: a small or uncertain gap, or a start
  * that is an eigenvector of another eigenvalue, where the steps would stay)
  * the Jacobi sweeps decide. */
@@ -248,7 +248,7 @@ VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see ty
         float rho = off_axis(p, 1.0f, q, lambda);              /* |q| = 1 */
         float mu = sqrtf(fmaxf(all - lambda * lambda, 0.0f));
         q = vsr_quat_normalize(p);
-        if (lambda > mu && rho * mu <= 0x1p-22f * (lambda - mu) * lambda) return q;
+        if (lambda > mu && rho * mu <= 0x1p-24f * (lambda - mu) * lambda) return q;
     }
     return jacobi_largest(&k);
 }
@@ -264,14 +264,16 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
      * eigenvector, says cheaply whether p is done: at rounding level for an
      * orthogonal M, which then costs this one step and a square root. Its
      * eigenvalue pk / kk (4 for a rotation) must also be the largest by far
-     * (nearly_rank_one()). |p|^2 needs no lower limit for the fast 1/|p|:
-     * |p|^2 >= p_k^2 = pk^2 >= kk^4 >= 1. */
+     * (nearly_rank_one()). The fast 1/|p| needs no range check: the
+     * eigenvalues sum to 4, so the others' bound lambda / 32 puts lambda in
+     * [3.6, 4.5] and |K + I|_F near it, hence 1 <= kk^4 <= pk^2 <= |p|^2 < 1e4
+     * (an M that overflows fails one of the two checks). */
     vsr_quat p = bi_mul(&k, col);
     float pk = vsr_quat_dot(col, col);
     float res = off_axis(p, kk, col, pk);
     float pp = vsr_quat_dot(p, p);
     float r;
-    if (res <= FROM_MAT3_RESIDUAL * kk * pk && nearly_rank_one(frob2(&M), pk, kk) && pp <= VSR_QUAT_FAST_MAX) {
+    if (res < FROM_MAT3_RESIDUAL * kk * pk && nearly_rank_one(frob2(&M), pk, kk)) {   /* NaN or inf fails */
         r = sqrtf(pp) * (1.0f / pp);   /* 1/|p|: independent operations, as in vsr_quat_normalize */
     } else {
         p = power_steps(&M);           /* non-orthogonal, zero, non-finite or extreme M: unit */

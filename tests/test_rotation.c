@@ -727,8 +727,9 @@ static void test_rotation_coverage_corners(void)
     vsr_mat3 inf = { { { 1, 0, 0 }, { 0, INFINITY, 0 }, { 0, 0, 1 } } };
     vsr_quat qi = vsr_quat_from_mat3(inf);
     VT_CHECK(qi.w == 1.0f && qi.x == 0.0f && qi.y == 0.0f && qi.z == 0.0f);
-    /* 1e8 I: Shepperd's column is an exact eigenvector, but |p|^2 = 8e33 is past
-     * the fast range: the power steps give the identity */
+    /* 1e8 I: Shepperd's column is an exact eigenvector, but K + I is far from
+     * rank one (the other eigenvalues are 1 - 1e8): the power steps give the
+     * identity */
     vsr_mat3 sI = { { { 1e8f, 0, 0 }, { 0, 1e8f, 0 }, { 0, 0, 1e8f } } };
     vsr_quat q8 = vsr_quat_from_mat3(sI);
     VT_CHECK(q8.w == 1.0f && q8.x == 0.0f && q8.y == 0.0f && q8.z == 0.0f);

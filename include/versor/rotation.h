@@ -90,14 +90,19 @@ vsr_quat vsr_quat_from_axis_angle(vsr_vec3 axis, float angle);
  * to float precision (normalise first otherwise); no hidden normalisation. */
 vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
 
-/* The quaternion of M (w >= 0). Shepperd's method picks a well-conditioned
- * pivot (exact near pi about any axis); shifted power steps on Bar-Itzhack's
- * K matrix then make it the nearest rotation (Frobenius) for a non-orthogonal
- * M: one step and a check for an orthogonal M, a few more for a defect of
- * 1e-2 (up to 8: enough for 0.1). A non-orthogonal M is brought to a
- * rotation's scale first (|M|_F = sqrt(3); the nearest rotation does not
- * change), so s R for any s > 0 gives R. Unit norm always; non-finite or zero
- * M -> identity. */
+/* The quaternion of M (w >= 0): of M itself for a rotation, of the nearest
+ * rotation (Frobenius) for any other M, however far from one (det < 0 too).
+ * Shepperd's method picks a well-conditioned pivot (exact near pi about any
+ * axis); shifted power steps on Bar-Itzhack's K matrix then make it the
+ * eigenvector of K's largest eigenvalue (Davenport's q-method): one step and
+ * a check for an orthogonal M, a few for a defect up to about 0.1. An M the
+ * steps cannot settle or certify (far from any rotation) goes to Jacobi
+ * sweeps on K. A non-orthogonal M is brought to a rotation's scale first
+ * (|M|_F = sqrt(3); the nearest rotation does not change), so s R for any
+ * s > 0 gives R. Where K's two largest eigenvalues nearly tie, the nearest
+ * rotation itself is ill-conditioned: the error grows as 1/gap (unit tests:
+ * 1.4 eps times the relative gap). Unit norm always; non-finite or zero M ->
+ * identity. */
 vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
 
 /* The quaternion of a rotation matrix M (w >= 0) by Shepperd's method alone,
