@@ -225,6 +225,22 @@ static void test_dcm_far(void)
     q = vsr_quat_from_mat3(dg);
     VT_NEAR(q.x, 1, 2 * EPS);
     VT_CHECK(q.w == 0.0f && q.y == 0.0f && q.z == 0.0f);
+    /* a tie: -I in x plus a small rotation about x in the yz block. K + I has
+     * ky = kz = 2, its largest eigenvalue, twice (pi about y and pi about z are
+     * equally near), f = 0, and a w-x coupling: the Jacobi sweeps meet a zero
+     * a_yz between equal diagonals, skip it (not 0 / 0), and return one of the
+     * two */
+    vsr_mat3 tie = { { { -1, 0, 0 }, { 0, 0.25f, -0.2f }, { 0, 0.2f, 0.25f } } };
+    q = vsr_quat_from_mat3(tie);
+    VT_CHECK(q.w == 0.0f && q.x == 0.0f);
+    VT_NEAR(fabsf(q.y) + fabsf(q.z), 1, 2 * EPS);
+    /* only a y-z coupling in K + I (f = 0.6, ky = kz = 2): the sweeps must
+     * measure and rotate that pair too; pi about (0, 1, 1) / sqrt(2) */
+    vsr_mat3 yz = { { { -1, 0, 0 }, { 0, 0.5f, 0.3f }, { 0, 0.3f, 0.5f } } };
+    q = vsr_quat_from_mat3(yz);
+    VT_CHECK(q.w == 0.0f && q.x == 0.0f);
+    VT_NEAR(fabsf(q.y), 1 / sqrt(2.0), 2 * EPS);
+    VT_NEAR(fabsf(q.z), 1 / sqrt(2.0), 2 * EPS);
     vt_rng r = vt_rng_make(41);
     double werr = 0, wunit = 0;
     int neg = 0, ndet = 0;
@@ -733,6 +749,11 @@ static void test_rotation_coverage_corners(void)
     vsr_mat3 sI = { { { 1e8f, 0, 0 }, { 0, 1e8f, 0 }, { 0, 0, 1e8f } } };
     vsr_quat q8 = vsr_quat_from_mat3(sI);
     VT_CHECK(q8.w == 1.0f && q8.x == 0.0f && q8.y == 0.0f && q8.z == 0.0f);
+    /* 1e12 I: both sides of the rank-one check overflow, and inf < inf must
+     * refuse it (the fast 1/|p| of |p|^2 = inf would be NaN) */
+    vsr_mat3 tI = { { { 1e12f, 0, 0 }, { 0, 1e12f, 0 }, { 0, 0, 1e12f } } };
+    vsr_quat q12 = vsr_quat_from_mat3(tI);
+    VT_CHECK(q12.w == 1.0f && q12.x == 0.0f && q12.y == 0.0f && q12.z == 0.0f);
     /* FLT_MAX R, R = pi about x: rescaled like any other M (its largest entry is FLT_MAX itself) */
     vsr_mat3 fm = { { { FLT_MAX, 0, 0 }, { 0, -FLT_MAX, 0 }, { 0, 0, -FLT_MAX } } };
     vsr_quat qf = vsr_quat_from_mat3(fm);
