@@ -163,6 +163,27 @@ static void make_inputs(void)
     }
 }
 
+/* A yardstick for the DCM -> quaternion target, not a library routine: the
+ * least work of vsr_quat_from_mat3's contract (the nearest rotation) on one
+ * pivot, with the library's signature: Bar-Itzhack's K + I of M, one power
+ * step on Shepperd's w column and the normalisation; no pivot choice, no
+ * check, no fallback (so wrong near pi and far from a rotation). */
+__attribute__((noinline)) vsr_quat bench_floor_from_mat3(vsr_mat3 m);
+__attribute__((noinline)) vsr_quat bench_floor_from_mat3(vsr_mat3 m)
+{
+    float m00 = m.m[0][0], m01 = m.m[0][1], m02 = m.m[0][2];
+    float m10 = m.m[1][0], m11 = m.m[1][1], m12 = m.m[1][2];
+    float m20 = m.m[2][0], m21 = m.m[2][1], m22 = m.m[2][2];
+    float kw = 1.0f + m00 + m11 + m22, kx = 1.0f + m00 - m11 - m22;
+    float ky = 1.0f - m00 + m11 - m22, kz = 1.0f - m00 - m11 + m22;
+    float a = m21 - m12, b = m02 - m20, c = m10 - m01;
+    float d = m01 + m10, e = m02 + m20, f = m12 + m21;
+    vsr_quat p = vsr_quat_make(kw * kw + a * a + b * b + c * c, a * kw + kx * a + d * b + e * c,
+                               b * kw + d * a + ky * b + f * c, c * kw + e * a + f * b + kz * c);
+    float pp = vsr_quat_dot(p, p);
+    return vsr_quat_scale(p, sqrtf(pp) * (1.0f / pp));
+}
+
 /* ---- inlined loops: throughput (independent) and latency (chained) ---- */
 #define LOOP for (unsigned p_ = 0; p_ < BENCH_PASSES; p_++) for (unsigned i = 0; i < BENCH_N; i++)
 #define THR(name, stmt) static void thr_##name(void) { LOOP { stmt; } }
@@ -188,6 +209,7 @@ LAT(quat_rotate_inv, vsr_vec3, v1[0], x = vsr_quat_rotate_inv(q1[i], x), ov[0])
 THR(quat_to_mat3, om[i] = vsr_quat_to_mat3(q1[i]))
 THR(quat_from_mat3, oq[i] = vsr_quat_from_mat3(m1[i]))
 THR(quat_from_mat3_orthonormal, oq[i] = vsr_quat_from_mat3_orthonormal(m1[i]))
+THR(floor_from_mat3, oq[i] = bench_floor_from_mat3(m1[i]))
 LAT(mat3_roundtrip, vsr_quat, q1[0], x = vsr_quat_from_mat3(vsr_quat_to_mat3(x)), oq[0])
 THR(quat_from_euler, oq[i] = vsr_quat_from_euler(e1[i]))
 THR(quat_to_euler, oe[i] = vsr_quat_to_euler(q1[i]))
@@ -318,7 +340,7 @@ SET(qq_q, vsr_quat_mul) SET(qq_q, vsr_quat_ldiv) SET(q_q, vsr_quat_normalize) SE
 SET(q_f, vsr_quat_norm) SET(q_f, vsr_quat_angle) SET(qq_f, vsr_quat_dot) SET(qq_f, vsr_quat_angle_between)
 SET(qqf_b, vsr_quat_parallel) SET(qv_q, vsr_quat_deriv)
 SET(qv_v, vsr_quat_rotate) SET(qv_v, vsr_quat_rotate_inv) SET(q_m, vsr_quat_to_mat3) SET(m_q, vsr_quat_from_mat3)
-SET(m_q, vsr_quat_from_mat3_orthonormal)
+SET(m_q, vsr_quat_from_mat3_orthonormal) SET(m_q, bench_floor_from_mat3)
 SET(e_q, vsr_quat_from_euler) SET(q_e, vsr_quat_to_euler) SET(v_q, vsr_quat_from_rotvec) SET(q_v, vsr_quat_to_rotvec)
 SET(vf_q, vsr_quat_from_axis_angle) SET(vv_q, vsr_quat_from_two_vectors)
 SET(qqf_q, vsr_quat_slerp) SET(qqf_q, vsr_quat_nlerp) SET(mv_v, vsr_mat3_mul_vec3) SET(mm_m, vsr_mat3_mul)
@@ -344,6 +366,7 @@ static const struct routine routines[] = {
     ROW("quat_to_mat3", thr_quat_to_mat3, 0, vsr_quat_to_mat3, q_m),
     ROW("quat_from_mat3", thr_quat_from_mat3, lat_mat3_roundtrip, vsr_quat_from_mat3, m_q),
     ROW("quat_from_mat3_orthonormal", thr_quat_from_mat3_orthonormal, 0, vsr_quat_from_mat3_orthonormal, m_q),
+    ROW("floor_from_mat3", thr_floor_from_mat3, 0, bench_floor_from_mat3, m_q),
     ROW("quat_from_euler", thr_quat_from_euler, 0, vsr_quat_from_euler, e_q),
     ROW("quat_to_euler", thr_quat_to_euler, lat_euler_roundtrip, vsr_quat_to_euler, q_e),
     ROW("quat_from_rotvec", thr_quat_from_rotvec, 0, vsr_quat_from_rotvec, v_q),

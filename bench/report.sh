@@ -23,6 +23,7 @@ ROW_AWK='
     if (row ~ /^att_dtheta/) return "vsr_att_add_dtheta"
     if (row ~ /^att_rate/) return "vsr_att_add_rate"
     if (row ~ /^node_/) return "vsr_node_push_frame"
+    if (row ~ /^floor_/) return "bench_" row
     return "vsr_" row
   }
   function per_call(row) { return row ~ /^node_classic/ ? 3 : 1 }
@@ -308,6 +309,9 @@ TXT
     tgt("quat_to_mat3", 0, 36, "<= 36 cycles")
     tgt("quat_from_mat3", 0, 80, "<= 80 cycles")
     tgt("quat_from_mat3_orthonormal", 0, 80, "<= 80 cycles")
+    r = "floor_from_mat3"
+    printf "| %s | (a yardstick, not a routine) | %s | %s | %s | - | the least work of from_mat3'"'"'s contract on one pivot (bench.c: K + I, one power step, the normalisation; no pivot choice, check or fallback) |\n", \
+      r, f1(m4_ins(r)), f1(m4_cyc(r)), (r in tmax) ? tmax[r] : "?"
     tgt("att_dtheta_coning2", 0, 120, "<= 120 cycles per sample")
     print "\n## How each figure is obtained\n"
     print "- **host thr**: " clk["host"] " ticks per call, independent calls over 256 inputs, routine inlined where its header"
@@ -335,6 +339,11 @@ TXT
     print "  start-up on CONING2; the loop encodes each sample, and the baseline encodes the same and pushes"
     print "  into an empty function, so every column is per sample net of the encoding (host call: call - base)."
     print "  The records are not popped (the full queue drops its oldest: three instructions)."
+    print "- **floor_from_mat3**: a yardstick in bench.c, not a library routine: the arithmetic that from_mat3'"'"'s"
+    print "  contract (the nearest rotation) cannot do without, on the w pivot and with the library'"'"'s signature"
+    print "  (the matrix by value): Bar-Itzhack'"'"'s K + I, one power step on Shepperd'"'"'s column, the normalisation."
+    print "  No pivot choice, no check, no fallback, so it is wrong near pi and far from a rotation; its cost"
+    print "  is a lower bound for any routine with that contract built this way."
     print "  The first four inputs have their largest component in w, x, y and z in turn, so the 8 calls"
     print "  take every branch of Shepperd'"'"'s pivot. **worst call**: the slowest of the 8; a target is met only"
     print "  when the mean and every call are within it."

@@ -111,12 +111,13 @@ static inline vsr_quat bi_mul(const bar_itzhack *k, vsr_quat q)
                          k->c * q.w + k->e * q.x + k->f * q.y + k->kz * q.z);
 }
 
-/* |M|_F^2 */
+/* |M|_F^2, written out (gcc 12 keeps a loop of it as a loop, reloading M) */
 static inline float frob2(const vsr_mat3 *M)
 {
-    float s = 0.0f;
-    for (int i = 0; i < 9; i++) s += M->m[i / 3][i % 3] * M->m[i / 3][i % 3];
-    return s;
+    const float (*m)[3] = M->m;
+    return (m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2])
+         + (m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2])
+         + (m[2][0] * m[2][0] + m[2][1] * m[2][1] + m[2][2] * m[2][2]);
 }
 
 /* The other three eigenvalues mu of K + I once lambda's eigenvector is found:

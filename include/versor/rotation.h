@@ -108,7 +108,7 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 m);
 /* The quaternion of a rotation matrix M (w >= 0) by Shepperd's method alone,
  * for an M known to be orthonormal (from vsr_quat_to_mat3, or kept so by the
  * caller): a few eps from the exact quaternion of such an M (unit tests: 2.0
- * eps, from_mat3 1.4), at about half the cost, with no correction. Any other M gives a finite quaternion that is
+ * eps, from_mat3 1.4), at less than half the cost, with no correction. Any other M gives a finite quaternion that is
  * neither unit nor the nearest rotation (|q| is off by about the defect
  * |M^T M - I|; a zero M gives (0, 1/2, 0, 0)): use vsr_quat_from_mat3 there.
  * A non-finite M, or one whose entries overflow when summed -> identity. */
