@@ -363,6 +363,31 @@ static void check_axis_angle(vsr_vec3 axis, float angle)
     }
 }
 
+/* Davenport's symmetric K of M (traceless): q^T K q / |q|^2 = tr(R(q)^T M),
+ * largest for the quaternion of the nearest rotation. */
+static void davenport(vsr_mat3 M, double k[4][4])
+{
+    double m[3][3];
+    for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m[i][j] = M.m[i][j];
+    double t[4][4] = {
+        { m[0][0] + m[1][1] + m[2][2], m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1] },
+        { m[2][1] - m[1][2], m[0][0] - m[1][1] - m[2][2], m[0][1] + m[1][0], m[0][2] + m[2][0] },
+        { m[0][2] - m[2][0], m[0][1] + m[1][0], m[1][1] - m[0][0] - m[2][2], m[1][2] + m[2][1] },
+        { m[1][0] - m[0][1], m[0][2] + m[2][0], m[1][2] + m[2][1], m[2][2] - m[0][0] - m[1][1] } };
+    for (int i = 0; i < 4; i++) for (int j = 0; j < 4; j++) k[i][j] = t[i][j];
+}
+
+/* q^T K q / |q|^2 */
+static double fit(const double k[4][4], dq q)
+{
+    double v[4] = { q.w, q.x, q.y, q.z }, s = 0.0, n = 0.0;
+    for (int i = 0; i < 4; i++) {
+        n += v[i] * v[i];
+        for (int j = 0; j < 4; j++) s += v[i] * k[i][j] * v[j];
+    }
+    return s / n;
+}
+
 static void check_from_mat3(vsr_mat3 m, vsr_quat q)
 {
     vsr_quat r = vsr_quat_from_mat3(m);
@@ -377,6 +402,25 @@ static void check_from_mat3(vsr_mat3 m, vsr_quat q)
     } else {
         CHECK(q_finite(r) && q_unit_err(r) <= 4.0 * EPS, "from_mat3 = " QF ", documented unit always", QA(r));
         CHECK(r.w >= 0.0f, "from_mat3 = " QF ", documented w >= 0", QA(r));
+    }
+    /* The nearest rotation maximises q^T K q over unit q (Davenport's K of M,
+     * in double): no basis quaternion and no normalised column of K may do
+     * better than r, beyond r's own rounding (8 eps of |K|_F). Before
+     * 2026-12-14 from_mat3 could return an eigenvector of another eigenvalue. */
+    if (finite && !zero) {
+        double k[4][4], a = 0.0;
+        davenport(m, k);
+        for (int i = 0; i < 4; i++) for (int j = 0; j < 4; j++) a += k[i][j] * k[i][j];
+        double fr = fit(k, dq_of(r)), best = -INFINITY;
+        int arg = 0;
+        for (int c = 0; c < 4; c++) {
+            dq e = { c == 0, c == 1, c == 2, c == 3 }, col = { k[0][c], k[1][c], k[2][c], k[3][c] };
+            double fe = fit(k, e), n = dq_norm(col), fc = n > 0.0 ? fit(k, dq_scale(col, 1.0 / n)) : -INFINITY;
+            if (fe > best) { best = fe; arg = c; }
+            if (fc > best) { best = fc; arg = 4 + c; }
+        }
+        CHECK(fr >= best - 8.0 * EPS * sqrt(a), "from_mat3 = " QF ": q^T K q = %g, below %g (candidate %d): not the nearest rotation",
+              QA(r), fr, best, arg);
     }
     /* The Shepperd-only form: finite for any M, identity for a non-finite one. */
     vsr_quat o = vsr_quat_from_mat3_orthonormal(m);

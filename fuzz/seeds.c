@@ -75,6 +75,9 @@ static void seeds_numeric(void)
     float scaled[9];
     for (int i = 0; i < 9; i++) scaled[i] = 1e-2f * m9[i];
     numeric_one("regress_f11_scaled_rotation", r1, near_pi, vm(0.3f, -0.2f, 0.1f), vm(-0.3f, 0.2f, -0.1f), 2.0f, 0.25f, scaled);
+    /* F12: 7/6 J - 1/2 I, whose Shepperd w column is an eigenvector of K + I but not the largest one */
+    const float h = 7.0f / 6.0f, d = 2.0f / 3.0f, far[9] = { d, h, h, h, d, h, h, h, d };
+    numeric_one("regress_f12_far_matrix", r1, near_pi, vm(0.3f, -0.2f, 0.1f), vm(-0.3f, 0.2f, -0.1f), 2.0f, 0.25f, far);
 }
 
 /* ---- att: q0, method, recon, then ops (fuzz_att.c) ---------------------------- */
