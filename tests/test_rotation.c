@@ -548,8 +548,8 @@ static void test_two_vectors(void)
 
 /* DCM corners found unchecked by mutation testing: from_mat3 gives w >= 0
  * (rotation.h) for rotations and non-orthogonal matrices alike, and the
- * nearest rotation still at a defect of 0.1 (its documented limit, 8 power
- * steps); from_mat3_orthonormal gives the identity when the entries of its
+ * nearest rotation at a defect of 0.1 (the most the power steps settle
+ * before Jacobi takes over; test_dcm_far goes further); from_mat3_orthonormal gives the identity when the entries of its
  * pivot column overflow when summed (each half of the sum, or both halves
  * together). */
 static void test_dcm_corners(void)
