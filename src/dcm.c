@@ -111,26 +111,25 @@ static inline vsr_quat bi_mul(const bar_itzhack *k, vsr_quat q)
                          k->c * q.w + k->e * q.x + k->f * q.y + k->kz * q.z);
 }
 
-/* |M|_F^2, written out (gcc 12 keeps a loop of it as a loop, reloading M) */
-static inline float frob2(const vsr_mat3 *M)
+/* |K + I|_F^2 = 4 |M|_F^2 + 4, from the entries already at hand */
+static inline float bi_frob2(const bar_itzhack *k)
 {
-    const float (*m)[3] = M->m;
-    return (m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2])
-         + (m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2])
-         + (m[2][0] * m[2][0] + m[2][1] * m[2][1] + m[2][2] * m[2][2]);
+    float diag = (k->kw * k->kw + k->kx * k->kx) + (k->ky * k->ky + k->kz * k->kz);
+    float off = (k->a * k->a + k->b * k->b + k->c * k->c) + (k->d * k->d + k->e * k->e + k->f * k->f);
+    return diag + 2.0f * off;
 }
 
 /* The other three eigenvalues mu of K + I once lambda's eigenvector is found:
- * their squares sum to 4 mm + 4 - lambda^2 (mm = |M|_F^2). Being an
+ * their squares sum to |K + I|_F^2 - lambda^2. Being an
  * eigenvector is not enough: M = 7/6 J - 1/2 I (J all ones) has the exact
  * eigenvector (3, 0, 0, 0) in its w column, eigenvalue 3, and its nearest
  * rotation is pi about (1, 1, 1), eigenvalue 5. The fast path asks for
  * sum mu^2 <= lambda^2 / 1024 (every |mu| <= lambda / 32; a rotation's are 0):
  * lambda is then the largest, and a start within angle d of its eigenvector
  * ends the step within d |mu| / (lambda - |mu|) <= d / 31 of it. */
-static inline bool nearly_rank_one(float mm, float num, float den)
+static inline bool nearly_rank_one(float all, float num, float den)
 {
-    return (4.0f * mm + 4.0f) * (den * den) < (1.0f + 0x1p-10f) * (num * num);   /* inf < inf fails */
+    return all * (den * den) < (1.0f + 0x1p-10f) * (num * num);   /* all = |K + I|_F^2; inf < inf fails */
 }
 
 /* sum |s p_i - t q_i|: zero when p is parallel to q (p = (t / s) q). */
@@ -241,7 +240,7 @@ VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see ty
     vsr_mat3 S;
     if (!rotation_scale(M, &S)) return vsr_quat_identity();   /* zero or non-finite M */
     bar_itzhack k = bi_of(&S);
-    float kk, all = 4.0f * frob2(&S) + 4.0f;                   /* |K + I|_F^2, 16 to rounding */
+    float kk, all = bi_frob2(&k);                              /* 16 to rounding */
     vsr_quat q = vsr_quat_normalize(shepperd_column(&k, true, &kk));
     for (int it = 0; it < FROM_MAT3_MAX_STEPS; it++) {
         vsr_quat p = bi_mul(&k, q);
@@ -269,12 +268,13 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
      * eigenvalues sum to 4, so the others' bound lambda / 32 puts lambda in
      * [3.6, 4.5] and |K + I|_F near it, hence 1 <= kk^4 <= pk^2 <= |p|^2 < 1e4
      * (an M that overflows fails one of the two checks). */
+    float all = bi_frob2(&k);
     vsr_quat p = bi_mul(&k, col);
     float pk = vsr_quat_dot(col, col);
     float res = off_axis(p, kk, col, pk);
     float pp = vsr_quat_dot(p, p);
     float r;
-    if (res < FROM_MAT3_RESIDUAL * kk * pk && nearly_rank_one(frob2(&M), pk, kk)) {   /* NaN or inf fails */
+    if (res < FROM_MAT3_RESIDUAL * kk * pk && nearly_rank_one(all, pk, kk)) {   /* NaN or inf fails */
         r = sqrtf(pp) * (1.0f / pp);   /* 1/|p|: independent operations, as in vsr_quat_normalize */
     } else {
         p = power_steps(&M);           /* non-orthogonal, zero, non-finite or extreme M: unit */
