@@ -24,6 +24,7 @@ ROW_AWK='
     if (row ~ /^att_rate/) return "vsr_att_add_rate"
     if (row ~ /^node_/) return "vsr_node_push_frame"
     if (row ~ /^floor_/) return "bench_" row
+    if (row ~ /^quat_from_mat3_(defect|far)/) return "vsr_quat_from_mat3"
     return "vsr_" row
   }
   function per_call(row) { return row ~ /^node_classic/ ? 3 : 1 }
@@ -344,6 +345,9 @@ TXT
     print "  (the matrix by value): Bar-Itzhack'"'"'s K + I, one power step on Shepperd'"'"'s column, the normalisation."
     print "  No pivot choice, no check, no fallback, so it is wrong near pi and far from a rotation; its cost"
     print "  is a lower bound for any routine with that contract built this way."
+    print "- **quat_from_mat3_defect1e-4, quat_from_mat3_far**: from_mat3 on its slow paths: a DCM with drift (each"
+    print "  entry of a rotation off by up to 1e-4: the power steps) and matrices with entries uniform in [-1, 1]"
+    print "  (far from any rotation: mostly the Jacobi sweeps)."
     print "  The first four inputs have their largest component in w, x, y and z in turn, so the 8 calls"
     print "  take every branch of Shepperd'"'"'s pivot. **worst call**: the slowest of the 8; a target is met only"
     print "  when the mean and every call are within it."

@@ -154,27 +154,45 @@ static inline vsr_quat shepperd_column(const bar_itzhack *k, bool largest, float
     return vsr_quat_make(k->c, k->e, k->f, k->kz);
 }
 
+/* 2^e, exactly, for e in [-126, 127] */
+static inline float pow2f(int e)
+{
+    union { uint32_t u; float f; } b;
+    b.u = (uint32_t)(e + 127) << 23;
+    return b.f;
+}
+
 /* S = c M with c > 0 making |S|_F = sqrt(3), a rotation's: the same nearest
  * rotation (R of the polar factor R P), and the scale at which K + I has the
  * eigenvalue gap of a rotation (4 against 0 for any positive multiple of
- * one). Rescaled by a power of two first, so that the sum of squares neither
+ * one). Rescaled by a power of two first (bit operations and two exact
+ * multiplies: newlib's frexpf and ldexpf cost about 900 instructions for the
+ * nine entries on a Cortex-M4F), so that the sum of squares neither
  * overflows nor underflows. False for a zero or non-finite M. */
 static bool rotation_scale(const vsr_mat3 *M, vsr_mat3 *S)
 {
     float mx = 0.0f;
-    for (int i = 0; i < 9; i++) mx = fmaxf(mx, fabsf(M->m[i / 3][i % 3]));   /* fmaxf skips a NaN: ss catches it */
+    for (int r = 0; r < 3; r++)                      /* by rows: gcc unrolls these, not a loop of 9 */
+        for (int c = 0; c < 3; c++) {
+            float a = fabsf(M->m[r][c]);
+            if (a > mx) mx = a;                      /* a NaN is skipped: ss catches it */
+        }
     if (!(mx > 0.0f && mx <= FLT_MAX)) return false;
-    int e;
-    (void)frexpf(mx, &e);
+    union { float f; uint32_t u; } b;
+    b.f = mx;
+    int e = (int)(b.u >> 23) - 126;                  /* mx < 2^e (a subnormal mx: e = -126) */
+    float s1 = pow2f(-e / 2), s2 = pow2f(-e - -e / 2);   /* 2^-e in two steps, -e in [-128, 126] */
     float ss = 0.0f;
-    for (int i = 0; i < 9; i++) {
-        float v = ldexpf(M->m[i / 3][i % 3], -e);   /* |v| < 1; exact unless below 2^-126 of the largest */
-        S->m[i / 3][i % 3] = v;
-        ss += v * v;
-    }
-    if (!(ss <= 9.0f)) return false;                 /* ss in [1/4, 9), or NaN */
-    float c = sqrtf(3.0f / ss);
-    for (int i = 0; i < 9; i++) S->m[i / 3][i % 3] *= c;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) {
+            float v = M->m[r][c] * s1 * s2;          /* |v| < 1; exact unless below 2^-126 of the largest */
+            S->m[r][c] = v;
+            ss += v * v;
+        }
+    if (!(ss <= 9.0f)) return false;                 /* ss in [2^-46, 9), or NaN */
+    float k = sqrtf(3.0f / ss);
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) S->m[r][c] *= k;
     return true;
 }
 
@@ -246,7 +264,7 @@ VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see ty
         vsr_quat p = bi_mul(&k, q);
         float lambda = vsr_quat_dot(p, q);
         float rho = off_axis(p, 1.0f, q, lambda);              /* |q| = 1 */
-        float mu = sqrtf(fmaxf(all - lambda * lambda, 0.0f));
+        float d = all - lambda * lambda, mu = d > 0.0f ? sqrtf(d) : 0.0f;   /* not fmaxf: a libm call on some targets */
         q = vsr_quat_normalize(p);
         if (lambda > mu && rho * mu <= 0x1p-24f * (lambda - mu) * lambda) return q;
     }
