@@ -243,7 +243,7 @@ static void test_dcm_far(void)
     VT_NEAR(fabsf(q.z), 1 / sqrt(2.0), 2 * EPS);
     vt_rng r = vt_rng_make(41);
     double werr = 0, wunit = 0;
-    int neg = 0, ndet = 0;
+    int neg = 0, ndet = 0, wrong = 0;
     for (int n = 0; n < 4000; n++) {
         vsr_mat3 m;
         if (n % 4 == 3) m = vsr_quat_to_mat3(draw_unit_quat(&r));
@@ -262,7 +262,9 @@ static void test_dcm_far(void)
         double gap;
         rq ref = rm_nearest_quat(rmm, &gap);
         q = vsr_quat_from_mat3(m);
-        ref_worst(&werr, rq_dist_sign(q, ref) * gap / EPS);
+        double e = rq_dist_sign(q, ref);
+        ref_worst(&werr, e * gap / EPS);
+        if (!(e * gap <= 1e-4)) wrong++;        /* not the nearest rotation, by far */
         ref_worst(&wunit, fabs(rq_norm(rq_of(q)) - 1.0) / EPS);
         if (!(q.w >= 0.0f)) neg++;
         double det = rmm.m[0][0] * (rmm.m[1][1] * rmm.m[2][2] - rmm.m[1][2] * rmm.m[2][1])
@@ -272,6 +274,7 @@ static void test_dcm_far(void)
     }
     vt_measure("from_mat3_far_err_times_gap", werr, "eps");
     vt_measure("from_mat3_far_unit_err", wunit, "eps");
+    vt_measure("from_mat3_far_wrong", wrong, "of 4000 (error times gap above 1e-4)");
     VT_LE(werr, 4);
     VT_LE(wunit, 2);
     VT_CHECK(neg == 0);
