@@ -116,7 +116,7 @@ static void report(const char *name, const char *mode, void (*block)(void))
 /* ---- inputs and outputs (external, so the compiler keeps every store) ---- */
 vsr_quat q1[ALLOC], q2[ALLOC], oq[ALLOC];
 vsr_vec3 v1[ALLOC], v2[ALLOC], rv[ALLOC], dth[ALLOC], ov[ALLOC];
-vsr_mat3 m1[ALLOC], m2[ALLOC], m3[ALLOC], om[ALLOC];   /* rotations; defect 1e-4; far from any */
+vsr_mat3 m1[ALLOC], m2[ALLOC], m3[ALLOC], m4[ALLOC], om[ALLOC];   /* rotations; defect 1e-4; far; 1e-5 */
 vsr_euler e1[ALLOC], oe[ALLOC];
 float f1[ALLOC], of[ALLOC];
 bool ob[ALLOC];
@@ -162,12 +162,14 @@ static void make_inputs(void)
         f1[i] = uniform(0.0f, 1.0f);
     }
     /* after the others, so that their inputs stay as they were: a DCM
-     * integrated with drift (defect 1e-4), and matrices far from any rotation */
+     * integrated with drift (defect 1e-4, then 1e-5), and matrices far from any rotation */
     for (unsigned i = 0; i < ALLOC; i++)
         for (unsigned k = 0; k < 9; k++) {
             m2[i].m[k / 3][k % 3] = m1[i].m[k / 3][k % 3] + uniform(-1e-4f, 1e-4f);
             m3[i].m[k / 3][k % 3] = uniform(-1.0f, 1.0f);
         }
+    for (unsigned i = 0; i < ALLOC; i++)
+        for (unsigned k = 0; k < 9; k++) m4[i].m[k / 3][k % 3] = m1[i].m[k / 3][k % 3] + uniform(-1e-5f, 1e-5f);
 }
 
 /* A yardstick for the DCM -> quaternion target, not a library routine: the
@@ -219,6 +221,7 @@ THR(quat_from_mat3_orthonormal, oq[i] = vsr_quat_from_mat3_orthonormal(m1[i]))
 THR(floor_from_mat3, oq[i] = bench_floor_from_mat3(m1[i]))
 THR(quat_from_mat3_defect, oq[i] = vsr_quat_from_mat3(m2[i]))
 THR(quat_from_mat3_far, oq[i] = vsr_quat_from_mat3(m3[i]))
+THR(quat_from_mat3_drift, oq[i] = vsr_quat_from_mat3(m4[i]))
 LAT(mat3_roundtrip, vsr_quat, q1[0], x = vsr_quat_from_mat3(vsr_quat_to_mat3(x)), oq[0])
 THR(quat_from_euler, oq[i] = vsr_quat_from_euler(e1[i]))
 THR(quat_to_euler, oe[i] = vsr_quat_to_euler(q1[i]))
@@ -255,6 +258,7 @@ KIND(q_m, vsr_mat3, (vsr_quat a), (q1[i]), om[i] =, (void)a; return m1[0];)
 KIND(m_q, vsr_quat, (vsr_mat3 m), (m1[i]), oq[i] =, (void)m; return q1[0];)
 KIND(md_q, vsr_quat, (vsr_mat3 m), (m2[i]), oq[i] =, (void)m; return q1[0];)
 KIND(mf_q, vsr_quat, (vsr_mat3 m), (m3[i]), oq[i] =, (void)m; return q1[0];)
+KIND(ms_q, vsr_quat, (vsr_mat3 m), (m4[i]), oq[i] =, (void)m; return q1[0];)
 KIND(e_q, vsr_quat, (vsr_euler e), (e1[i]), oq[i] =, (void)e; return q1[0];)
 KIND(q_e, vsr_euler, (vsr_quat a), (q1[i]), oe[i] =, (void)a; return e1[0];)
 KIND(v_q, vsr_quat, (vsr_vec3 v), (rv[i]), oq[i] =, (void)v; return q1[0];)
@@ -354,6 +358,7 @@ SET(qv_v, vsr_quat_rotate) SET(qv_v, vsr_quat_rotate_inv) SET(q_m, vsr_quat_to_m
 SET(m_q, vsr_quat_from_mat3_orthonormal) SET(m_q, bench_floor_from_mat3)
 static void set_from_mat3_defect(int b) { fp_md_q = b ? base_md_q : vsr_quat_from_mat3; }
 static void set_from_mat3_far(int b) { fp_mf_q = b ? base_mf_q : vsr_quat_from_mat3; }
+static void set_from_mat3_drift(int b) { fp_ms_q = b ? base_ms_q : vsr_quat_from_mat3; }
 SET(e_q, vsr_quat_from_euler) SET(q_e, vsr_quat_to_euler) SET(v_q, vsr_quat_from_rotvec) SET(q_v, vsr_quat_to_rotvec)
 SET(vf_q, vsr_quat_from_axis_angle) SET(vv_q, vsr_quat_from_two_vectors)
 SET(qqf_q, vsr_quat_slerp) SET(qqf_q, vsr_quat_nlerp) SET(mv_v, vsr_mat3_mul_vec3) SET(mm_m, vsr_mat3_mul)
@@ -380,6 +385,7 @@ static const struct routine routines[] = {
     ROW("quat_from_mat3", thr_quat_from_mat3, lat_mat3_roundtrip, vsr_quat_from_mat3, m_q),
     ROW("quat_from_mat3_orthonormal", thr_quat_from_mat3_orthonormal, 0, vsr_quat_from_mat3_orthonormal, m_q),
     ROW("floor_from_mat3", thr_floor_from_mat3, 0, bench_floor_from_mat3, m_q),
+    ROW("quat_from_mat3_defect1e-5", thr_quat_from_mat3_drift, 0, from_mat3_drift, ms_q),
     ROW("quat_from_mat3_defect1e-4", thr_quat_from_mat3_defect, 0, from_mat3_defect, md_q),
     ROW("quat_from_mat3_far", thr_quat_from_mat3_far, 0, from_mat3_far, mf_q),
     ROW("quat_from_euler", thr_quat_from_euler, 0, vsr_quat_from_euler, e_q),

@@ -12,9 +12,6 @@
  * precision in 4 or 5; they stop once the off-diagonal part is at rounding. */
 #define FROM_MAT3_JACOBI_SWEEPS 10
 #define FROM_MAT3_JACOBI_OFF 1e-14f
-/* Relative size of the part of (K + I) q not along q below which the step
- * is taken as converged (rounding in K alone reaches ~1e-6). */
-#define FROM_MAT3_RESIDUAL 4e-6f
 
 #if defined(VSR_ASM_M_FMA) && defined(__ARM_PCS_VFP)
 /* The same 1 - 2(y^2 + z^2) form, hand-ordered for the Cortex-M4F: 3 adds, 4
@@ -117,19 +114,6 @@ static inline float bi_frob2(const bar_itzhack *k)
     float diag = (k->kw * k->kw + k->kx * k->kx) + (k->ky * k->ky + k->kz * k->kz);
     float off = (k->a * k->a + k->b * k->b + k->c * k->c) + (k->d * k->d + k->e * k->e + k->f * k->f);
     return diag + 2.0f * off;
-}
-
-/* The other three eigenvalues mu of K + I once lambda's eigenvector is found:
- * their squares sum to |K + I|_F^2 - lambda^2. Being an
- * eigenvector is not enough: M = 7/6 J - 1/2 I (J all ones) has the exact
- * eigenvector (3, 0, 0, 0) in its w column, eigenvalue 3, and its nearest
- * rotation is pi about (1, 1, 1), eigenvalue 5. The fast path asks for
- * sum mu^2 <= lambda^2 / 1024 (every |mu| <= lambda / 32; a rotation's are 0):
- * lambda is then the largest, and a start within angle d of its eigenvector
- * ends the step within d |mu| / (lambda - |mu|) <= d / 31 of it. */
-static inline bool nearly_rank_one(float all, float num, float den)
-{
-    return all * (den * den) < (1.0f + 0x1p-10f) * (num * num);   /* all = |K + I|_F^2; inf < inf fails */
 }
 
 /* sum |s p_i - t q_i|: zero when p is parallel to q (p = (t / s) q). */
@@ -276,23 +260,38 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
     bar_itzhack k = bi_of(&M);
     float kk;
     vsr_quat col = shepperd_column(&k, false, &kk);
-    /* For a non-orthogonal M the column is not an eigenvector. One power
-     * step p = (K + I) col is always taken; its pivot entry is |col|^2 = pk
-     * (col is row k of the symmetric K + I), so kk p - pk col, zero for an
-     * eigenvector, says cheaply whether p is done: at rounding level for an
-     * orthogonal M, which then costs this one step and a square root. Its
-     * eigenvalue pk / kk (4 for a rotation) must also be the largest by far
-     * (nearly_rank_one()). The fast 1/|p| needs no range check: the
-     * eigenvalues sum to 4, so the others' bound lambda / 32 puts lambda in
-     * [3.6, 4.5] and |K + I|_F near it, hence 1 <= kk^4 <= pk^2 <= |p|^2 < 1e4
-     * (an M that overflows fails one of the two checks). */
+    /* One power step p = (K + I) col from Shepperd's column. Its pivot entry
+     * is |col|^2 = pk (col is row k of the symmetric K + I), so kk p - pk col
+     * is zero for an eigenvector; res, its size, bounds the angle between p
+     * and col (times kk pk). p is the answer when two things hold:
+     * - lambda = pk / kk is the largest eigenvalue by far. Being an
+     *   eigenvector is not enough: M = 7/6 J - 1/2 I (J all ones) has the
+     *   exact eigenvector (3, 0, 0, 0) in its w column, eigenvalue 3, and its
+     *   nearest rotation is pi about (1, 1, 1), eigenvalue 5. The squares of
+     *   the other eigenvalues mu sum to |K + I|_F^2 - lambda^2 ((t - pk2) /
+     *   kk^2), asked to be below lambda^2 / 1024: every |mu| <= lambda / 32.
+     * - the step is done: a start within angle d of the eigenvector ends it
+     *   within d |mu| / (lambda - |mu|), and d <= res / (kk pk) lambda /
+     *   (lambda - |mu|); with |mu| taken from |t - pk2| (plus 2^-18 t, well
+     *   above its rounding, which keeps |mu| >= 2^-7; the absolute value
+     *   because pk / kk is lambda only for an eigenvector, and a col that is
+     *   not one makes t - pk2 anything: then the residual fails) the bound must be
+     *   within 2^-24.5. An orthonormal M passes with a residual at rounding
+     *   level; a DCM with drift up to about 1e-5 passes too (1e-6 always, 1e-5
+     *   nine times in ten); beyond, the power steps.
+     * Both comparisons are strict, so a NaN or an overflow (inf < inf) fails.
+     * The fast 1/|p| needs no range check: the eigenvalues sum to 4, so the
+     * others' bound lambda / 32 puts lambda in [3.6, 4.5] and |K + I|_F near
+     * it, hence 1 <= kk^4 <= pk^2 <= |p|^2 < 1e4. */
     float all = bi_frob2(&k);
     vsr_quat p = bi_mul(&k, col);
     float pk = vsr_quat_dot(col, col);
     float res = off_axis(p, kk, col, pk);
     float pp = vsr_quat_dot(p, p);
+    float pk2 = pk * pk, kp = kk * pk, t = all * (kk * kk);   /* t - pk2 = kk^2 sum mu^2 */
+    float bound = fabsf(t - pk2) + 0x1p-18f * t;       /* above kk^2 sum mu^2 and its rounding */
     float r;
-    if (res < FROM_MAT3_RESIDUAL * kk * pk && nearly_rank_one(all, pk, kk)) {   /* NaN or inf fails */
+    if (t < (1.0f + 0x1p-10f) * pk2 && res * res * bound < 0x1p-49f * (kp * kp) * pk2) {   /* NaN or inf fails */
         r = sqrtf(pp) * (1.0f / pp);   /* 1/|p|: independent operations, as in vsr_quat_normalize */
     } else {
         p = power_steps(&M);           /* non-orthogonal, zero, non-finite or extreme M: unit */

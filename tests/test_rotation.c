@@ -199,6 +199,26 @@ static void test_dcm_non_orthogonal(void)
     VT_CHECK(vsr_quat_is_finite(vsr_quat_from_mat3(nn)));
 }
 
+/* A DCM with drift (defects 1e-7 to 1e-3, where the fast path hands over to
+ * the power steps): the nearest rotation to rounding, whichever path takes
+ * it. The fast path accepts its one step only while the step's error bound
+ * (the residual times a bound on the other eigenvalues) is within 2^-24.5. */
+static void test_dcm_drift(void)
+{
+    vt_rng r = vt_rng_make(43);
+    double worst = 0;
+    for (int n = 0; n < 4000; n++) {
+        vsr_mat3 m = vsr_quat_to_mat3(draw_unit_quat(&r));
+        double defect = pow(10.0, -7 + (n % 9) * 0.5);
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] += (float)vt_rng_uniform(&r, -defect, defect);
+        rm rmm;
+        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        ref_worst(&worst, rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rmm))) / EPS);
+    }
+    vt_measure("from_mat3_drift_err", worst, "eps (defects 1e-7 to 1e-3)");
+    VT_LE(worst, 3);
+}
+
 /* Far from any rotation (entries uniform in [-1, 1], symmetric, diagonal,
  * a rotation plus noise of 0.5; det < 0 too): still the nearest rotation,
  * against Davenport's K solved in double. The error of an eigenvector grows
@@ -796,6 +816,7 @@ void suite_rotation(void)
     test_dcm_near_pi();
     test_dcm_non_orthogonal();
     test_dcm_far();
+    test_dcm_drift();
     test_dcm_orthonormal();
     test_rotvec();
     test_axis_angle_mat3_bounds();

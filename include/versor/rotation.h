@@ -95,7 +95,8 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
  * Shepperd's method picks a well-conditioned pivot (exact near pi about any
  * axis); shifted power steps on Bar-Itzhack's K matrix then make it the
  * eigenvector of K's largest eigenvalue (Davenport's q-method): one step and
- * a check for an orthogonal M, a few for a defect up to about 0.1. An M the
+ * a check for an orthogonal M or one with drift up to about 1e-5, a few for
+ * a defect up to about 0.1. An M the
  * steps cannot settle or certify (far from any rotation) goes to Jacobi
  * sweeps on K. A non-orthogonal M is brought to a rotation's scale first
  * (|M|_F = sqrt(3); the nearest rotation does not change), so s R for any
