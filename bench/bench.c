@@ -350,15 +350,15 @@ struct routine {
     void (*prep)(void);              /* a stream row's start (the node), or NULL */
 };
 
-#define SET(kind, fn) static void set_##fn(int b) { fp_##kind = b ? base_##kind : fn; }
+#define SET_AS(name, kind, fn) static void set_##name(int b) { fp_##kind = b ? base_##kind : fn; }
+#define SET(kind, fn) SET_AS(fn, kind, fn)
 SET(qq_q, vsr_quat_mul) SET(qq_q, vsr_quat_ldiv) SET(q_q, vsr_quat_normalize) SET(q_q, vsr_quat_inv)
 SET(q_f, vsr_quat_norm) SET(q_f, vsr_quat_angle) SET(qq_f, vsr_quat_dot) SET(qq_f, vsr_quat_angle_between)
 SET(qqf_b, vsr_quat_parallel) SET(qv_q, vsr_quat_deriv)
 SET(qv_v, vsr_quat_rotate) SET(qv_v, vsr_quat_rotate_inv) SET(q_m, vsr_quat_to_mat3) SET(m_q, vsr_quat_from_mat3)
 SET(m_q, vsr_quat_from_mat3_orthonormal) SET(m_q, bench_floor_from_mat3)
-static void set_from_mat3_defect(int b) { fp_md_q = b ? base_md_q : vsr_quat_from_mat3; }
-static void set_from_mat3_far(int b) { fp_mf_q = b ? base_mf_q : vsr_quat_from_mat3; }
-static void set_from_mat3_drift(int b) { fp_ms_q = b ? base_ms_q : vsr_quat_from_mat3; }
+SET_AS(from_mat3_defect, md_q, vsr_quat_from_mat3) SET_AS(from_mat3_far, mf_q, vsr_quat_from_mat3)
+SET_AS(from_mat3_drift, ms_q, vsr_quat_from_mat3)
 SET(e_q, vsr_quat_from_euler) SET(q_e, vsr_quat_to_euler) SET(v_q, vsr_quat_from_rotvec) SET(q_v, vsr_quat_to_rotvec)
 SET(vf_q, vsr_quat_from_axis_angle) SET(vv_q, vsr_quat_from_two_vectors)
 SET(qqf_q, vsr_quat_slerp) SET(qqf_q, vsr_quat_nlerp) SET(mv_v, vsr_mat3_mul_vec3) SET(mm_m, vsr_mat3_mul)

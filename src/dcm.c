@@ -180,6 +180,24 @@ static bool rotation_scale(const vsr_mat3 *M, vsr_mat3 *S)
     return true;
 }
 
+/* m <- m J and m <- J^T m for the plane rotation J of columns / rows p, q
+ * (cosine c, sine s) */
+static void rotate_cols(float m[4][4], int p, int q, float c, float s)
+{
+    for (int r = 0; r < 4; r++) {
+        float x = m[r][p], y = m[r][q];
+        m[r][p] = c * x - s * y; m[r][q] = s * x + c * y;
+    }
+}
+
+static void rotate_rows(float m[4][4], int p, int q, float c, float s)
+{
+    for (int r = 0; r < 4; r++) {
+        float x = m[p][r], y = m[q][r];
+        m[p][r] = c * x - s * y; m[q][r] = s * x + c * y;
+    }
+}
+
 /* The eigenvector of the largest eigenvalue of the symmetric A = K + I by
  * cyclic Jacobi rotations (A <- J^T A J zeroes a_pq, V <- V J collects the
  * eigenvectors): every eigenpair, whatever the start, for the M the power
@@ -204,18 +222,9 @@ VSR_COLD static vsr_quat jacobi_largest(const bar_itzhack *k)
                 float t = 1.0f / (fabsf(theta) + sqrtf(theta * theta + 1.0f));
                 if (theta < 0.0f) t = -t;
                 float c = 1.0f / sqrtf(t * t + 1.0f), s = t * c;
-                for (int r = 0; r < 4; r++) {
-                    float x = a[r][p], y = a[r][q];
-                    a[r][p] = c * x - s * y; a[r][q] = s * x + c * y;
-                }
-                for (int r = 0; r < 4; r++) {
-                    float x = a[p][r], y = a[q][r];
-                    a[p][r] = c * x - s * y; a[q][r] = s * x + c * y;
-                }
-                for (int r = 0; r < 4; r++) {
-                    float x = v[r][p], y = v[r][q];
-                    v[r][p] = c * x - s * y; v[r][q] = s * x + c * y;
-                }
+                rotate_cols(a, p, q, c, s);      /* A J */
+                rotate_rows(a, p, q, c, s);      /* J^T (A J) */
+                rotate_cols(v, p, q, c, s);      /* V J */
             }
         }
     }

@@ -2,6 +2,12 @@
 #include "ref.h"
 
 rq rq_of(vsr_quat q) { rq r = { q.w, q.x, q.y, q.z }; return r; }
+rm rm_of(vsr_mat3 m)
+{
+    rm r;
+    for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) r.m[i][j] = m.m[i][j];
+    return r;
+}
 rv rv_of(vsr_vec3 v) { rv r = { v.x, v.y, v.z }; return r; }
 vsr_quat rq_to_f(rq q) { return vsr_quat_make((float)q.w, (float)q.x, (float)q.y, (float)q.z); }
 vsr_vec3 rv_to_f(rv v) { return vsr_vec3_make((float)v.x, (float)v.y, (float)v.z); }
@@ -61,7 +67,7 @@ rq rm_to_quat(rm M)
     return q.w < 0 ? rq_scale(q, -1.0) : q;
 }
 
-static double det3(rm a)
+double rm_det(rm a)
 {
     return a.m[0][0] * (a.m[1][1] * a.m[2][2] - a.m[1][2] * a.m[2][1])
          - a.m[0][1] * (a.m[1][0] * a.m[2][2] - a.m[1][2] * a.m[2][0])
@@ -72,7 +78,7 @@ rm rm_nearest_rotation(rm m)
 {
     /* Newton's polar iteration R <- (R + R^-T)/2 (converges quadratically). */
     for (int it = 0; it < 30; it++) {
-        double d = det3(m);
+        double d = rm_det(m);
         rm c;   /* cofactor matrix = det * R^-T */
         c.m[0][0] = m.m[1][1] * m.m[2][2] - m.m[1][2] * m.m[2][1];
         c.m[0][1] = m.m[1][2] * m.m[2][0] - m.m[1][0] * m.m[2][2];

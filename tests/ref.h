@@ -13,6 +13,7 @@ typedef struct { double m[3][3]; } rm;
 #define EPS ((double)FLT_EPSILON)
 
 rq   rq_of(vsr_quat q);
+rm   rm_of(vsr_mat3 m);
 rv   rv_of(vsr_vec3 v);
 vsr_quat rq_to_f(rq q);
 vsr_vec3 rv_to_f(rv v);
@@ -25,6 +26,7 @@ rv   rq_rotate(rq u, rv v);               /* u v conj(u) as two full products */
 rm   rq_to_mat(rq u);                     /* columns = rotated basis vectors */
 rq   rm_to_quat(rm m);                    /* via the eigen-free Shepperd in double */
 rm   rm_nearest_rotation(rm m);           /* polar factor by Newton iteration */
+double rm_det(rm m);
 rq   rm_nearest_quat(rm m, double *gap);  /* nearest rotation of any M (Davenport's K by Jacobi), w >= 0;
                                              gap: (l1 - l2) / (l1 - l4) of K's eigenvalues l1 >= .. >= l4 */
 rq   rv_to_quat(rv a);                    /* seed Q(a) */

@@ -95,8 +95,7 @@ static void test_dcm(void)
         double e = mdist(m, rq_to_mat(ru));
         if (e / EPS > wto) wto = e / EPS;
         /* from a float matrix: compare with the double quaternion of that exact matrix */
-        rm rmm;
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        rm rmm = rm_of(m);
         double ef = rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rmm)));
         if (ef / EPS > wfrom) wfrom = ef / EPS;
         /* convention: M v == rotate(u, v) */
@@ -145,8 +144,7 @@ static void test_dcm_near_pi(void)
     double worst = 0;
     for (int n = 0; n < 3000; n++) {
         vsr_mat3 m = mat3_near_pi(&r, n);
-        rm rmf;
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmf.m[i][j] = m.m[i][j];
+        rm rmf = rm_of(m);
         double e = rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rmf)));
         if (e / EPS > worst) worst = e / EPS;
     }
@@ -171,8 +169,7 @@ static void test_dcm_non_orthogonal(void)
         vsr_mat3 m = vsr_quat_to_mat3(u);
         double defect = n % 2 ? 1e-3 : 3e-2;
         for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] += (float)vt_rng_uniform(&r, -defect, defect);
-        rm rmm;
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        rm rmm = rm_of(m);
         vsr_quat q = vsr_quat_from_mat3(m);
         double e = rq_dist_sign(q, rm_to_quat(rm_nearest_rotation(rmm)));
         if (n % 2) { if (e > wsmall) wsmall = e; } else if (e > wbig) wbig = e;
@@ -211,8 +208,7 @@ static void test_dcm_drift(void)
         vsr_mat3 m = vsr_quat_to_mat3(draw_unit_quat(&r));
         double defect = pow(10.0, -7 + (n % 9) * 0.5);
         for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) m.m[i][j] += (float)vt_rng_uniform(&r, -defect, defect);
-        rm rmm;
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        rm rmm = rm_of(m);
         ref_worst(&worst, rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rmm))) / EPS);
     }
     vt_measure("from_mat3_drift_err", worst, "eps (defects 1e-7 to 1e-3)");
@@ -277,8 +273,7 @@ static void test_dcm_far(void)
                 default: m.m[i][j] += 0.5f * u; break;
                 }
             }
-        rm rmm;
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        rm rmm = rm_of(m);
         double gap;
         rq ref = rm_nearest_quat(rmm, &gap);
         q = vsr_quat_from_mat3(m);
@@ -287,10 +282,7 @@ static void test_dcm_far(void)
         if (!(e * gap <= 1e-4)) wrong++;        /* not the nearest rotation, by far */
         ref_worst(&wunit, fabs(rq_norm(rq_of(q)) - 1.0) / EPS);
         if (!(q.w >= 0.0f)) neg++;
-        double det = rmm.m[0][0] * (rmm.m[1][1] * rmm.m[2][2] - rmm.m[1][2] * rmm.m[2][1])
-                   - rmm.m[0][1] * (rmm.m[1][0] * rmm.m[2][2] - rmm.m[1][2] * rmm.m[2][0])
-                   + rmm.m[0][2] * (rmm.m[1][0] * rmm.m[2][1] - rmm.m[1][1] * rmm.m[2][0]);
-        if (det < 0) ndet++;
+        if (rm_det(rmm) < 0) ndet++;
     }
     vt_measure("from_mat3_far_err_times_gap", werr, "eps");
     vt_measure("from_mat3_far_unit_err", wunit, "eps");
@@ -310,8 +302,7 @@ static void test_dcm_orthonormal(void)
     int pivots[4] = { 0, 0, 0, 0 };
     for (int n = 0; n < N_RANDOM + 3000; n++) {
         vsr_mat3 m = n < N_RANDOM ? vsr_quat_to_mat3(draw_unit_quat(&r)) : mat3_near_pi(&r, n - N_RANDOM);
-        rm rmm;
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        rm rmm = rm_of(m);
         rq want = rm_to_quat(rm_nearest_rotation(rmm));
         vsr_quat q = vsr_quat_from_mat3_orthonormal(m);
         double e = rq_dist_sign(q, want) / EPS;
@@ -587,8 +578,7 @@ static void test_dcm_corners(void)
         vsr_quat q = vsr_quat_from_mat3(m);
         if (!(q.w >= 0.0f)) neg++;
         if (!(n % 2)) continue;
-        rm rmm;
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        rm rmm = rm_of(m);
         double e = rq_dist_sign(q, rm_to_quat(rm_nearest_rotation(rmm)));
         if (e > worst) worst = e;
     }
@@ -792,8 +782,7 @@ static void test_rotation_coverage_corners(void)
             sm.m[i / 3][i % 3] = sc * m.m[i / 3][i % 3];
             any.m[i / 3][i % 3] = (float)vt_rng_uniform(&r, -1, 1);
         }
-        rm rmm;   /* the nearest rotation of the unscaled float matrix */
-        for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) rmm.m[i][j] = m.m[i][j];
+        rm rmm = rm_of(m);   /* the nearest rotation of the unscaled float matrix */
         vsr_quat qs = vsr_quat_from_mat3(sm), qa = vsr_quat_from_mat3(any);
         double es = rq_dist_sign(qs, rm_to_quat(rm_nearest_rotation(rmm)));
         ref_worst(&wbig, es / EPS);
