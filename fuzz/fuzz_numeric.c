@@ -535,6 +535,19 @@ static void check_slerp(vsr_quat a, vsr_quat b, float t)
     }
     vsr_quat n = vsr_quat_nlerp(a, b, t);
     CHECK(q_finite(n) && q_unit_err(n) <= 4.0 * EPS, "nlerp" QF QF " %a = " QF ", documented unit", QA(a), QA(b), (double)t, QA(n));
+    if (t >= 0.0f && t <= 1.0f && q_finite(a) && q_finite(b) && !q_zero(a) && !q_zero(b) && q_finite(n)) {
+        /* the shorter arc at any scale (F14): on the half of the 4-sphere
+         * that holds a and the b facing it (a.b decided in double) */
+        dq ad = dq_scale(dq_of(a), 1.0 / dq_norm_safe(dq_of(a))), bd = dq_scale(dq_of(b), 1.0 / dq_norm_safe(dq_of(b)));
+        double dot = ad.w * bd.w + ad.x * bd.x + ad.y * bd.y + ad.z * bd.z;
+        if (fabs(dot) > 1e-6) {
+            if (dot < 0.0) bd = dq_scale(bd, -1.0);
+            dq nd = dq_of(n);
+            CHECK(nd.w * ad.w + nd.x * ad.x + nd.y * ad.y + nd.z * ad.z >= -8.0 * EPS &&
+                  nd.w * bd.w + nd.x * bd.x + nd.y * bd.y + nd.z * bd.z >= -8.0 * EPS,
+                  "nlerp" QF QF " %a = " QF ": not on the shorter arc", QA(a), QA(b), (double)t, QA(n));
+        }
+    }
 }
 
 static void check_interp_seed(vsr_quat a, vsr_quat b, float phi)

@@ -159,8 +159,9 @@ static void coning3_weights(float h1, float h2, float h3, float k[3])
 {
     k[0] = 27.0f / 40.0f; k[1] = 9.0f / 20.0f; k[2] = 27.0f / 40.0f;
     if (!(h1 > 0.0f && h2 > 0.0f && h3 > 0.0f) || (same_dur(h1, h2) && same_dur(h3, h2))) return;
-    float hb = (h1 + h2 + h3) * (1.0f / 3.0f);
-    float u1 = h1 / hb, u2 = h2 / hb, u3 = h3 / hb;
+    /* u = h / mean(h) through ratios to h2: no sum of durations (F13) */
+    float q1 = h1 / h2, q3 = h3 / h2, ib = 3.0f / (q1 + 1.0f + q3);
+    float u1 = q1 * ib, u2 = ib, u3 = q3 * ib;
     if (!(ratio_ok(u1) && ratio_ok(u2) && ratio_ok(u3))) return;   /* no meaningful coning weights */
     /* Axial coning product of a_i x a_j, orders W^3 (A0) and W^5 (A1), and the
      * exact correction (b0, b1), in units of the mean duration. */
@@ -211,17 +212,21 @@ static vsr_quat rk4_increment(vsr_vec3 w0, vsr_vec3 wm, vsr_vec3 w1)
 
 /* RK4 over two increments d1, d2 (durations h1, h2; 0 = equal) on the linear
  * rate whose integrals over the two samples are d1 and d2. Equal durations:
- * w(0) T = 3 d1 - d2, w(T/2) T = d1 + d2, w(T) T = 3 d2 - d1. */
+ * w(0) T = 3 d1 - d2, w(T/2) T = d1 + d2, w(T) T = 3 d2 - d1. Otherwise in
+ * the ratio rho = h1 / h2 only (T / h1 = (1 + rho) / rho, T / h2 = 1 + rho,
+ * h1 / T = rho / (1 + rho)): no sum or product of durations, which
+ * overflows near FLT_MAX and underflows among subnormals (fuzz finding F13). */
 static vsr_quat rk4_two(vsr_vec3 d1, vsr_vec3 d2, float h1, float h2)
 {
-    if (!(h1 > 0.0f && h2 > 0.0f && ratio_ok(h1 / h2)))
+    float rho = h1 > 0.0f && h2 > 0.0f ? h1 / h2 : 0.0f;
+    if (!ratio_ok(rho))
         return rk4_increment(vsr_vec3_sub(vsr_vec3_scale(d1, 3.0f), d2), vsr_vec3_add(d1, d2),
                              vsr_vec3_sub(vsr_vec3_scale(d2, 3.0f), d1));
     /* means r1 = d1/h1, r2 = d2/h2; w = a + b t, b = 2 (r2 - r1)/T, a = r1 - b h1/2 */
-    float t = h1 + h2;
-    vsr_vec3 r1 = vsr_vec3_scale(d1, t / h1), r2 = vsr_vec3_scale(d2, t / h2);   /* r T */
+    float s = 1.0f + rho;
+    vsr_vec3 r1 = vsr_vec3_scale(d1, s / rho), r2 = vsr_vec3_scale(d2, s);     /* r T */
     vsr_vec3 bt = vsr_vec3_scale(vsr_vec3_sub(r2, r1), 2.0f);                   /* b T^2 */
-    vsr_vec3 w0 = vmad(r1, bt, -0.5f * h1 / t);
+    vsr_vec3 w0 = vmad(r1, bt, -0.5f * (rho / s));
     return rk4_increment(w0, vmad(w0, bt, 0.5f), vsr_vec3_add(w0, bt));
 }
 
@@ -269,10 +274,13 @@ static void feed(vsr_att *s, vsr_vec3 d, vsr_vec3 lo, float dur)
              * jitter-aware weight (h1 + h2)^2 / (6 h1 h2) */
             float h1 = s->dth_dur[0], k = 2.0f / 3.0f;
             bool equal = same_dur(h1, dur);
-            if (!(precise && (equal || ratio_ok(h1 / dur)))) {   /* the lean path: no division, no trig */
+            float rho = precise && !equal ? h1 / dur : 1.0f;
+            if (!(precise && ratio_ok(rho))) {              /* the lean path: no division, no trig */
                 commit(s, vsr_rotvec_expm1(coning2(s->dth[0], d, k)));
             } else {
-                if (!equal) { float t = h1 + dur; k = t * t / (6.0f * h1 * dur); }
+                /* (h1 + h2)^2 / (6 h1 h2) in the ratio alone: no overflow or
+                 * underflow at extreme durations (F13) */
+                if (!equal) k = (1.0f + rho) * (1.0f + rho) / (6.0f * rho);
                 vsr_vec3 err = vsr_vec3_add(s->dth_lo[0], lo);
                 vsr_vec3 phi = vsum(s->dth[0], d, &err);
                 phi = vsum(phi, vsr_vec3_scale(vsr_vec3_cross(s->dth[0], d), k), &err);

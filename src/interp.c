@@ -2,6 +2,9 @@
 #include "versor/interp.h"
 #include "versor/vec3.h"
 
+#include <float.h>
+#include <math.h>
+
 /* Below this 4-D angle the slerp weights use their series (exact to float
  * for t in [0, 1]). */
 #define SLERP_SERIES_MAX 1e-3f
@@ -48,7 +51,14 @@ vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t)
 
 vsr_quat vsr_quat_nlerp(vsr_quat a, vsr_quat b, float t)
 {
-    if (vsr_quat_dot(a, b) < 0.0f) b = vsr_quat_scale(b, -1.0f);
+    /* The shorter arc from the sign of a.b; where the products under- or
+     * overflow (inputs below about 2^-50 or above 2^64), or a and b are
+     * nearly perpendicular, the sign comes from the unit inputs (fuzz
+     * finding F14: it was lost there and nlerp took the longer arc). */
+    float d = vsr_quat_dot(a, b);
+    if (!(fabsf(d) >= 0x1p-100f && fabsf(d) <= FLT_MAX))
+        d = vsr_quat_dot(vsr_quat_normalize(a), vsr_quat_normalize(b));
+    if (d < 0.0f) b = vsr_quat_scale(b, -1.0f);
     vsr_quat q = vsr_quat_add(vsr_quat_scale(a, 1.0f - t), vsr_quat_scale(b, t));
     if (!vsr_quat_is_finite(q) || !(vsr_quat_norm(q) > 0.0f)) return vsr_quat_normalize(a);
     return vsr_quat_normalize(q);   /* rescales subnormal or huge sums exactly */

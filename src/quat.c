@@ -69,9 +69,13 @@ vsr_quat vsr_quat_inv_scaled(float w, float x, float y, float z)
     int e;
     vsr_quat s = scale_to_unit_range(q, &e);
     /* q^-1 = conj(s) 2^-e / |s|^2; the result may underflow/overflow only
-     * where the true inverse is outside float range. */
+     * where the true inverse is outside float range. An inverse that
+     * overflows (|q| below about 1 / FLT_MAX) is not representable: the zero
+     * quaternion, as for a zero q, so that ldiv and rdiv do not turn its
+     * infinities into NaN (0 x Inf; found by the 2026-12-14 audit). */
     vsr_quat r = vsr_quat_scale(vsr_quat_conj(s), 1.0f / vsr_quat_dot(s, s));
-    return vsr_quat_make(ldexpf(r.w, -e), ldexpf(r.x, -e), ldexpf(r.y, -e), ldexpf(r.z, -e));
+    r = vsr_quat_make(ldexpf(r.w, -e), ldexpf(r.x, -e), ldexpf(r.y, -e), ldexpf(r.z, -e));
+    return vsr_quat_is_finite(r) ? r : vsr_quat_make(0.0f, 0.0f, 0.0f, 0.0f);
 }
 
 /* The unit vector parts of p and q for the seed 3.2.4 predicates: -1 when one

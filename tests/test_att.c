@@ -358,6 +358,21 @@ static void test_expm1(void)
     vt_measure("expm1_v_rel_err", worst_v / EPS, "eps");
     VT_LE(worst_w / EPS, 8);
     VT_LE(worst_v / EPS, 4);
+    /* beyond pi (a CONING2/3 vector reaches about 8 rad): the rounding of
+     * |phi| dominates, an absolute error within |phi| eps (att.h) */
+    double worst_far = 0;
+    for (int i = 0; i < 4000; i++) {
+        double mag = vt_rng_uniform(&r, PI_D, 8.0);
+        vsr_vec3 u = draw_unit_vec3(&r);
+        vsr_vec3 phi = vsr_vec3_make((float)(u.x * mag), (float)(u.y * mag), (float)(u.z * mag));
+        rv p = rv_of(phi);
+        double n = rv_norm(p), f = sin(n / 2) / n;
+        vsr_quat e = vsr_rotvec_expm1(phi);
+        double err = fmax(fmax(fabs(e.w - (cos(n / 2) - 1)), fabs(e.x - f * p.x)), fmax(fabs(e.y - f * p.y), fabs(e.z - f * p.z)));
+        if (err / (n * EPS) > worst_far) worst_far = err / (n * EPS);
+    }
+    vt_measure("expm1_beyond_pi_abs_err", worst_far, "|phi| eps (pi to 8 rad)");
+    VT_LE(worst_far, 1);
     vsr_quat z = vsr_rotvec_expm1(vsr_vec3_make(0, 0, 0));
     VT_CHECK(z.w == 0.0f && z.x == 0.0f && z.y == 0.0f && z.z == 0.0f);
     vsr_quat nn = vsr_rotvec_expm1(vsr_vec3_make(NAN, 0, 0)), ni = vsr_rotvec_expm1(vsr_vec3_make(INFINITY, 1, 0));
@@ -1056,6 +1071,48 @@ static void test_coning3_durations(void)
     VT_LE(e2, 3.0 * e02 + 1e-6);
 }
 
+/* Durations enter only through their ratios, so scaling every duration by a
+ * power of two (and the rates by its inverse) must give the same attitude,
+ * bit for bit, from subnormal to near-FLT_MAX durations. Before fuzz finding
+ * F13 (docs/fuzz-findings.md) the sums and products of durations in RK4's
+ * linear rate, CONING2's (h1 + h2)^2 / (6 h1 h2) and CONING3's mean
+ * overflowed or underflowed there: RK4 returned NaN at 2^127 s, CONING2
+ * dropped the update (counted accepted) beyond 2^63 s and below 2^-63 s. */
+static vsr_quat run_scaled(vsr_att_method m, int rate, float scale)
+{
+    static const float pattern[6] = { 1.0f, 2.0f, 1.5f, 1.0f, 1.25f, 1.0f };
+    vsr_att a;
+    vsr_att_init(&a, vsr_quat_identity(), m);
+    for (int i = 0; i < 6; i++) {
+        float h = pattern[i] * scale;
+        vsr_vec3 d = vsr_vec3_make(0.05f + 0.01f * (float)i, 0.02f * (float)(i % 3), -0.03f);   /* rad over h */
+        if (rate) vsr_att_add_rate(&a, vsr_vec3_scale(d, 1.0f / h), h);
+        else vsr_att_add_dtheta_dt(&a, d, h);
+    }
+    VT_CHECK(vsr_att_accepted(&a) == 6u && vsr_att_rejected(&a) == 0u);
+    return vsr_att_get(&a);
+}
+
+static void test_extreme_durations(void)
+{
+    static const vsr_att_method ms[5] = { VSR_ATT_EULER, VSR_ATT_EXACT, VSR_ATT_RK4, VSR_ATT_CONING2, VSR_ATT_CONING3 };
+    /* powers of two: 1/h and the durations scale exactly (rates stay normal floats) */
+    static const float dth_scales[4] = { 0x1p-140f, 0x1p-80f, 0x1p64f, 0x1p125f };
+    static const float rate_scales[3] = { 0x1p-80f, 0x1p64f, 0x1p100f };
+    for (int k = 0; k < 5; k++) {
+        vsr_quat r0 = run_scaled(ms[k], 0, 1.0f), r1 = run_scaled(ms[k], 1, 1.0f);
+        VT_CHECK(vsr_quat_angle(r0) > 0.3f && vsr_quat_angle(r1) > 0.3f);   /* six increments of 0.06 rad and more */
+        for (int i = 0; i < 4; i++) {
+            vsr_quat q = run_scaled(ms[k], 0, dth_scales[i]);
+            VT_CHECK(q.w == r0.w && q.x == r0.x && q.y == r0.y && q.z == r0.z);
+        }
+        for (int i = 0; i < 3; i++) {
+            vsr_quat q = run_scaled(ms[k], 1, rate_scales[i]);
+            VT_CHECK(q.w == r1.w && q.x == r1.x && q.y == r1.y && q.z == r1.z);
+        }
+    }
+}
+
 /* ---- condition outcomes found untaken by make test-coverage ------------- */
 
 /* A CONING3 interval whose third sample has no duration (add_dtheta after two
@@ -1105,5 +1162,6 @@ void suite_att(void)
     test_switch_weights();
     test_first_interval_gap();
     test_coning3_durations();
+    test_extreme_durations();
     test_att_coverage_corners();
 }

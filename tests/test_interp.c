@@ -109,6 +109,29 @@ static void test_nlerp(void)
     vsr_quat a = vsr_quat_normalize(vsr_quat_make(1, 2, 3, 4));
     VT_CHECK(rq_dist_sign(vsr_quat_nlerp(a, vsr_quat_scale(a, -1), 0.5f), rq_of(a)) < 2 * EPS);
     VT_CHECK(rq_dist_sign(vsr_quat_nlerp(a, vsr_quat_make(0, 0, 0, 0), 1.0f), rq_of(a)) < 2 * EPS);   /* degenerate -> a */
+    /* the shorter arc at any scale (F14: a.b underflowed to 0 or overflowed
+     * to NaN, and b was not negated): tiny, huge and nearly perpendicular */
+    static const float scales[4] = { 0x1p-84f, 0x1p-60f, 0x1p70f, 0x1p120f };
+    for (int n = 0; n < 400; n++) {
+        vsr_quat ua = draw_unit_quat(&r), ub = draw_unit_quat(&r);
+        float sa = scales[n % 4], sb = scales[(n / 4) % 4];
+        float t = (float)vt_rng_uniform(&r, 0, 1);
+        vsr_quat ref = vsr_quat_nlerp(ua, ub, t);   /* unit inputs: the sign of a.b is plain */
+        if (vsr_quat_dot(ua, ub) > -1e-3f && vsr_quat_dot(ua, ub) < 1e-3f) continue;
+        vsr_quat q = vsr_quat_nlerp(vsr_quat_scale(ua, sa), vsr_quat_scale(ub, sb), t);
+        if (sa != sb) continue;   /* unequal scales weight the ends differently: only the arc is checked */
+        VT_LE(rq_dist_sign(q, rq_of(ref)), 4 * EPS);
+    }
+    for (int n = 0; n < 400; n++) {   /* unequal scales: same half of the 4-sphere as the unit-input result */
+        vsr_quat ua = draw_unit_quat(&r), ub = draw_unit_quat(&r);
+        if (vsr_quat_dot(ua, ub) > -1e-3f && vsr_quat_dot(ua, ub) < 1e-3f) continue;
+        vsr_quat q = vsr_quat_nlerp(vsr_quat_scale(ua, scales[n % 4]), vsr_quat_scale(ub, scales[(n / 4) % 4]), 0.5f);
+        vsr_quat ubs = vsr_quat_dot(ua, ub) < 0.0f ? vsr_quat_scale(ub, -1.0f) : ub;
+        VT_CHECK(vsr_quat_dot(q, ua) >= 0.0f && vsr_quat_dot(q, ubs) >= 0.0f);
+    }
+    vsr_quat ta = vsr_quat_make(0x1p-84f, 0, 0, 0), tb = vsr_quat_make(-0x1.8p-85f, 0x1p-84f, 0, 0);
+    vsr_quat tq = vsr_quat_nlerp(ta, tb, 0.5f);
+    VT_CHECK(tq.w > 0.8f && tq.x < -0.4f);   /* (0.868, -0.496, 0, 0), not (0.243, 0.970, 0, 0) */
     /* a subnormal combination is still normalised (F1) */
     vsr_quat sn = vsr_quat_nlerp(vsr_quat_make(7e-45f, 0, 0, 0), vsr_quat_make(0, 0, 0, 0), 0.0f);
     VT_NEAR(sn.w, 1, 0); VT_CHECK(vsr_quat_is_finite(sn));

@@ -166,6 +166,14 @@ static void test_corners(void)
     VT_CHECK(quat_eq(vsr_quat_inv(Q(nan, 1, 1, 1)), zero, 0));
     VT_CHECK(quat_eq(vsr_quat_ldiv(zero, Q(1, 2, 3, 4)), zero, 0));
     VT_CHECK(quat_eq(vsr_quat_rdiv(Q(1, 2, 3, 4), zero), zero, 0));
+    /* an inverse that overflows (|q| below 1 / FLT_MAX) is the zero quaternion
+     * too, so the quotients stay finite (they gave (inf, nan, nan, nan)) */
+    vsr_quat sq = Q(0x1p-149f, 0, 0, 0), sq2 = Q(0x1p-130f, 0x1p-131f, 0, 0);
+    VT_CHECK(quat_eq(vsr_quat_inv(sq), zero, 0) && quat_eq(vsr_quat_inv(sq2), zero, 0));
+    VT_CHECK(quat_eq(vsr_quat_ldiv(sq, Q(1, 0, 0, 0)), zero, 0));
+    VT_CHECK(quat_eq(vsr_quat_rdiv(Q(1, 2, 3, 4), sq2), zero, 0));
+    vsr_quat edge = vsr_quat_inv(Q(0x1p-127f, 0, 0, 0));   /* 2^127: still a float */
+    VT_CHECK(edge.w == 0x1p127f && edge.x == 0.0f);
     /* 1e+-30 magnitudes: no overflow or underflow in norm, normalise, inverse */
     vsr_quat big = Q(1e30f, -2e30f, 3e30f, 0.5e30f), tiny = Q(1e-30f, -2e-30f, 3e-30f, 0.5e-30f);
     double nb = rq_norm(rq_of(big)), nt = rq_norm(rq_of(tiny));

@@ -90,7 +90,8 @@ void vsr_att_init_recon(vsr_att *s, vsr_quat q0, vsr_att_method method, vsr_att_
  * history restarts. */
 void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta);
 
-/* As vsr_att_add_dtheta for an increment over dt seconds (dt finite, > 0):
+/* As vsr_att_add_dtheta for an increment over dt seconds (dt finite, > 0;
+ * only ratios of durations enter, so subnormal to FLT_MAX durations work):
  * for integration intervals that jitter. CONING2 then uses T^2/(6 h1 h2) for
  * the 2/3, CONING3 the jitter-aware weights (see src/att.c), RK4 the linear
  * rate of unequal samples; the rounding of the update is compensated as on
@@ -129,8 +130,12 @@ bool vsr_att_q0_valid(const vsr_att *s);
 
 /* Q(phi) - 1 = [-2 sin^2(|phi|/4), (sin(|phi|/2)/|phi|) phi] (seed 4.3's Q,
  * minus one): the increment the additive update adds, with no cancellation
- * in either part: a relative error of a few ulp (8 at the most seen, near
- * |phi| = 1 and 5; series below 0.3 rad, no division or trig there).
+ * in either part: for |phi| <= pi a relative error of a few ulp (8 at the
+ * most seen, near |phi| = 1 and 5; series below 0.3 rad, no division or trig
+ * there). Beyond pi (a CONING2/3 vector can reach about 8 rad) the rounding
+ * of |phi| itself dominates: an absolute error within |phi| eps (0.62
+ * |phi| eps in the unit tests, to 8 rad), so relative precision is lost
+ * where sin(|phi| / 2) nears 0 (|phi| near 2 pi).
  * A non-finite phi, or one whose |phi|^2 overflows, gives 0 (no rotation). */
 vsr_quat vsr_rotvec_expm1_large(vsr_vec3 phi);
 VSR_INLINE vsr_quat vsr_rotvec_expm1(vsr_vec3 phi)

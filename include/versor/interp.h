@@ -14,8 +14,10 @@ vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t);
 
 /* Normalised linear interpolation along the shorter arc: cheaper than slerp,
  * same end points, non-constant rate; t outside [0, 1] takes the same
- * formula (1 - t) a + t b. Unit result; degenerate (a zero or non-finite
- * combination, e.g. from FLT_MAX inputs) -> a normalised. */
+ * formula (1 - t) a + t b. The arc is the shorter one at any scale of a and
+ * b (a tiny or huge a.b is decided on the normalised inputs). Unit result;
+ * degenerate (a zero or non-finite combination, e.g. from FLT_MAX inputs)
+ * -> a normalised. */
 vsr_quat vsr_quat_nlerp(vsr_quat a, vsr_quat b, float t);
 
 /* The seed's 4.5 construction for unit U10, U20 (0-frame to 1- and 2-frames):

@@ -79,7 +79,8 @@ VSR_INLINE vsr_quat vsr_quat_normalize(vsr_quat q)
 }
 
 /* q^-1 = conj(q) / |q|^2 (seed 3.1.1). Zero q -> zero quaternion; non-finite
- * q -> zero quaternion. For unit q use vsr_quat_conj. */
+ * q, or one so small that its inverse overflows (|q| below about 1 /
+ * FLT_MAX = 2.9e-39) -> zero quaternion. For unit q use vsr_quat_conj. */
 VSR_INLINE vsr_quat vsr_quat_inv(vsr_quat q)
 {
     float s = vsr_quat_dot(q, q);
@@ -88,11 +89,13 @@ VSR_INLINE vsr_quat vsr_quat_inv(vsr_quat q)
 }
 
 /* Left quotient q^-1 p = conj(q) p / |q|^2, the X with q X = p (seed 3.1.1).
- * Zero q -> zero quaternion (for finite p; 0 x Inf is NaN). */
+ * Zero q (or one vsr_quat_inv treats as zero) -> zero quaternion (for finite
+ * p; 0 x Inf is NaN). */
 VSR_INLINE vsr_quat vsr_quat_ldiv(vsr_quat q, vsr_quat p) { return vsr_quat_mul(vsr_quat_inv(q), p); }
 
 /* Right quotient p q^-1 = p conj(q) / |q|^2, the X with X q = p (seed 3.1.1).
- * Zero q -> zero quaternion (for finite p; 0 x Inf is NaN). */
+ * Zero q (or one vsr_quat_inv treats as zero) -> zero quaternion (for finite
+ * p; 0 x Inf is NaN). */
 VSR_INLINE vsr_quat vsr_quat_rdiv(vsr_quat p, vsr_quat q) { return vsr_quat_mul(p, vsr_quat_inv(q)); }
 
 /* Real part (q + conj q)/2 = w (Appendix A.2). */
