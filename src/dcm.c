@@ -8,6 +8,9 @@
 /* Enough for a defect (|M^T M - I|) of 0.1 to converge to float precision;
  * an M the power steps do not settle goes to the Jacobi sweeps. */
 #define FROM_MAT3_MAX_STEPS 8
+/* Steps from Shepperd's column for an M whose K + I is near rank one (drift
+ * up to about 3e-2): four always reach 2^-24.5 (rank_one_steps) */
+#define FROM_MAT3_RANK_ONE_STEPS 4
 /* Cyclic Jacobi sweeps on the 4 x 4 K + I: quadratic convergence, float
  * precision in 4 or 5; they stop once the off-diagonal part is at rounding. */
 #define FROM_MAT3_JACOBI_SWEEPS 10
@@ -235,8 +238,9 @@ VSR_COLD static vsr_quat jacobi_largest(const bar_itzhack *k)
 
 /* Power steps q <- (K + I) q from Shepperd's column (normalised) towards the
  * eigenvector of the largest eigenvalue, the quaternion of the nearest
- * rotation (Frobenius); at most FROM_MAT3_MAX_STEPS. Only a non-orthogonal M,
- * or a zero, non-finite or extreme one, comes here; it is brought to a
+ * rotation (Frobenius); at most FROM_MAT3_MAX_STEPS. Only an M whose K + I
+ * is not near rank one (a defect beyond about 3e-2, a multiple of a rotation,
+ * far from any rotation), or a zero or non-finite one, comes here; it is brought to a
  * rotation's scale first (any multiple of a rotation then converges at once,
  * and nothing can overflow). A step whose start was within angle d of the
  * eigenvector of lambda = q.p ends within d mu / (lambda - mu), mu =
@@ -264,6 +268,58 @@ VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see ty
     return jacobi_largest(&k);
 }
 
+/* Steps from Shepperd's column col of the K + I of an M near a rotation,
+ * certified by how far K + I is from the rank one col col^T / kk. With
+ * E = K + I - col col^T / kk and e >= |E|_2, every eigenvalue but the
+ * largest lies within e of 0 and the largest within e of beta = pk / kk
+ * (Weyl), so each step shrinks the tangent of the angle to its eigenvector
+ * by e / (beta - e) or better, and col starts within sin = e / (beta - e)
+ * of it (Davis-Kahan). G = kk (K + I) - col col^T is evaluated entry by entry
+ * (no difference of large sums, unlike |K + I|_F^2 - lambda^2): its rounding
+ * stays near 2^-24 pk, so e is known to about 2^-23 beta. gb bounds kk^2 e^2
+ * = |G|_F^2 (the factor 2 and the 2^-46 pk^2 cover the rounding of G:
+ * |dG|_F <= 2^-24 (kk |K + I|_F + |G|_F), kk |K + I|_F <= pk + |G|_F).
+ * Asking e < beta / 32 (the largest eigenvalue is then the one near beta)
+ * puts the start within tan 0.0323, and four steps within 0.0323 / 31^4 =
+ * 3.5e-8 < 2^-24.5 whatever the residual: a DCM with drift from about 1e-5
+ * to 3e-2 is settled here, without rescaling. The residual res (as in
+ * vsr_quat_from_mat3: d <= res / (kk pk)) only says when fewer steps do:
+ * d^2 (e / beta)^(2n) < 2^-49, (e / beta)^2 <= gb / pk^2. p is the first step,
+ * (K + I) col; *p becomes the last one (not normalised; |p|^2 < 1e7). False
+ * (p untouched) when K + I is not that near rank one, or for a NaN. */
+static bool rank_one_steps(const bar_itzhack *k, vsr_quat col, float kk, float pk, float res, vsr_quat *p)
+{
+    float gww = kk * k->kw - col.w * col.w, gxx = kk * k->kx - col.x * col.x;
+    float gyy = kk * k->ky - col.y * col.y, gzz = kk * k->kz - col.z * col.z;
+    float gwx = kk * k->a - col.w * col.x, gwy = kk * k->b - col.w * col.y, gwz = kk * k->c - col.w * col.z;
+    float gxy = kk * k->d - col.x * col.y, gxz = kk * k->e - col.x * col.z, gyz = kk * k->f - col.y * col.z;
+    float diag = (gww * gww + gxx * gxx) + (gyy * gyy + gzz * gzz);
+    float off = (gwx * gwx + gwy * gwy + gwz * gwz) + (gxy * gxy + gxz * gxz + gyz * gyz);
+    float pk2 = pk * pk, kp = kk * pk;
+    float gb = (2.0f + 0x1p-16f) * (diag + 2.0f * off) + 0x1p-46f * pk2;
+    if (!(gb < 0x1p-10f * pk2)) return false;
+    float lhs = res * res * gb, rhs = 0x1p-49f * (kp * kp) * pk2;
+    for (int n = 1; n < FROM_MAT3_RANK_ONE_STEPS && !(lhs < rhs); n++) {
+        *p = bi_mul(k, *p);
+        lhs *= gb;
+        rhs *= pk2;
+    }
+    return true;
+}
+
+/* from_mat3 past its fast path, with Shepperd's column col of M's K + I and
+ * the step p taken from it: the rank-one steps, else the power steps. Out of
+ * line, and given M rather than K + I, so that the fast path keeps K + I in
+ * registers (see types.h). Unit. */
+VSR_COLD static vsr_quat from_mat3_slow(const vsr_mat3 *M, vsr_quat col, vsr_quat p, float kk, float pk, float res)
+{
+    bar_itzhack k = bi_of(M);
+    if (!rank_one_steps(&k, col, kk, pk, res, &p))
+        return power_steps(M);       /* far from a rotation, zero, non-finite or extreme M */
+    float pp = vsr_quat_dot(p, p);
+    return vsr_quat_scale(p, sqrtf(pp) * (1.0f / pp));
+}
+
 vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
 {
     bar_itzhack k = bi_of(&M);
@@ -287,7 +343,8 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
      *   not one makes t - pk2 anything: then the residual fails) the bound must be
      *   within 2^-24.5. An orthonormal M passes with a residual at rounding
      *   level; a DCM with drift up to about 1e-5 passes too (1e-6 always, 1e-5
-     *   nine times in ten); beyond, the power steps.
+     *   nine times in ten); beyond, rank_one_steps (drift up to about
+     *   3e-2), then the power steps.
      * Both comparisons are strict, so a NaN or an overflow (inf < inf) fails.
      * The fast 1/|p| needs no range check: the eigenvalues sum to 4, so the
      * others' bound lambda / 32 puts lambda in [3.6, 4.5] and |K + I|_F near
@@ -303,7 +360,7 @@ vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
     if (t < (1.0f + 0x1p-10f) * pk2 && res * res * bound < 0x1p-49f * (kp * kp) * pk2) {   /* NaN or inf fails */
         r = sqrtf(pp) * (1.0f / pp);   /* 1/|p|: independent operations, as in vsr_quat_normalize */
     } else {
-        p = power_steps(&M);           /* non-orthogonal, zero, non-finite or extreme M: unit */
+        p = from_mat3_slow(&M, col, p, kk, pk, res);   /* drift beyond 1e-5, far, zero, non-finite: unit */
         r = 1.0f;
     }
     return vsr_quat_scale(p, p.w < 0.0f ? -r : r);   /* w >= 0 */

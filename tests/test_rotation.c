@@ -197,7 +197,7 @@ static void test_dcm_non_orthogonal(void)
 }
 
 /* A DCM with drift (defects 1e-7 to 1e-3, where the fast path hands over to
- * the power steps): the nearest rotation to rounding, whichever path takes
+ * the rank-one steps): the nearest rotation to rounding, whichever path takes
  * it. The fast path accepts its one step only while the step's error bound
  * (the residual times a bound on the other eigenvalues) is within 2^-24.5. */
 static void test_dcm_drift(void)
@@ -212,6 +212,33 @@ static void test_dcm_drift(void)
         ref_worst(&worst, rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rmm))) / EPS);
     }
     vt_measure("from_mat3_drift_err", worst, "eps (defects 1e-7 to 1e-3)");
+    VT_LE(worst, 3);
+}
+
+/* M = R Q^T diag(1 + s) Q (R the nearest rotation, Q random, |s_i| up to
+ * 0.04): across the edge of dcm.c's rank-one steps (every eigenvalue of
+ * K + I but the largest within beta / 32 of 0), where the start is furthest
+ * from the eigenvector and all four steps are needed; beyond it, the power
+ * steps. Against R itself, in double. */
+static void test_dcm_rank_one_edge(void)
+{
+    vt_rng r = vt_rng_make(47);
+    double worst = 0;
+    for (int n = 0; n < 4000; n++) {
+        rm R = rq_to_mat(rq_of(draw_unit_quat(&r))), Q = rq_to_mat(rq_of(draw_unit_quat(&r)));
+        double s[3], amp = 0.04 * (0.25 + 0.75 * (n % 16) / 15.0);
+        for (int i = 0; i < 3; i++) s[i] = vt_rng_uniform(&r, -amp, amp);
+        vsr_mat3 m;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double p = 0;   /* (R Q^T diag(1 + s) Q)_ij */
+                for (int a = 0; a < 3; a++)
+                    for (int b = 0; b < 3; b++) p += R.m[i][a] * Q.m[b][a] * (1.0 + s[b]) * Q.m[b][j];
+                m.m[i][j] = (float)p;
+            }
+        ref_worst(&worst, rq_dist_sign(vsr_quat_from_mat3(m), rm_to_quat(rm_nearest_rotation(rm_of(m)))) / EPS);
+    }
+    vt_measure("from_mat3_rank_one_edge_err", worst, "eps (singular values 1 +- 0.04)");
     VT_LE(worst, 3);
 }
 
@@ -450,24 +477,30 @@ static void test_euler(void)
     vt_rng r = vt_rng_make(26);
     double wrt = 0, wq = 0, wfrom = 0;
     for (int n = 0; n < N_RANDOM; n++) {
-        vsr_euler e = { (float)vt_rng_uniform(&r, -PI, PI), (float)vt_rng_uniform(&r, -1.5, 1.5),
-                        (float)vt_rng_uniform(&r, -PI, PI) };   /* |pitch| <= 1.5: away from lock */
+        /* |pitch| <= 1.5: away from lock; a quarter of them in 1.4..1.5, where
+         * roll and yaw are worst conditioned (1 / cos(pitch), 14 at 1.5) */
+        double pmax = 1.5, pmin = n % 4 ? -1.5 : 1.4, sg = n % 8 ? 1 : -1;
+        vsr_euler e = { (float)vt_rng_uniform(&r, -PI, PI), (float)(sg * vt_rng_uniform(&r, pmin, pmax)),
+                        (float)vt_rng_uniform(&r, -PI, PI) };
         vsr_quat q = vsr_quat_from_euler(e);
         double ef = rq_dist_sign(q, re_to_quat(e.roll, e.pitch, e.yaw));
         if (ef / EPS > wfrom) wfrom = ef / EPS;
         vsr_euler b = vsr_quat_to_euler(q);
         double d[3] = { fabs(b.roll - e.roll), fabs(b.pitch - e.pitch), fabs(b.yaw - e.yaw) };
-        for (int k = 0; k < 3; k++) { if (d[k] > PI) d[k] = 2 * PI - d[k]; if (d[k] / EPS > wrt) wrt = d[k] / EPS; }
+        for (int k = 0; k < 3; k++) {   /* relative to the conditioning */
+            if (d[k] > PI) d[k] = 2 * PI - d[k];
+            if (d[k] * cos(e.pitch) / EPS > wrt) wrt = d[k] * cos(e.pitch) / EPS;
+        }
         /* quaternion round trip from any attitude, including near lock */
         vsr_quat u = draw_unit_quat(&r);
         double eq = rq_dist_sign(vsr_quat_from_euler(vsr_quat_to_euler(u)), rq_of(u));
         if (eq / EPS > wq) wq = eq / EPS;
     }
     vt_measure("from_euler_err", wfrom, "eps");
-    vt_measure("euler_roundtrip_err", wrt, "eps abs rad");
+    vt_measure("euler_roundtrip_err", wrt, "eps abs rad times cos(pitch)");
     vt_measure("quat_euler_quat_err", wq, "eps");
     VT_LE(wfrom, 8);
-    VT_LE(wrt, 16);
+    VT_LE(wrt, 8);
     VT_LE(wq, 16);
     /* convention: q = Rz(yaw) Ry(pitch) Rx(roll) as quaternion products */
     vsr_euler e = { 0.3f, -0.4f, 1.2f };
@@ -806,6 +839,7 @@ void suite_rotation(void)
     test_dcm_non_orthogonal();
     test_dcm_far();
     test_dcm_drift();
+    test_dcm_rank_one_edge();
     test_dcm_orthonormal();
     test_rotvec();
     test_axis_angle_mat3_bounds();

@@ -71,12 +71,16 @@ VSR_INLINE vsr_vec3 vsr_quat_rotate_inv(vsr_quat u, vsr_vec3 v)
  * Full relative precision from |a| = 1e-38 up (series below 0.3 rad); past a
  * few rad the error grows as |a| eps, the rounding of the angle itself (7 ulp
  * at |a| = 8, 20 at 25). Non-finite a, or |a| beyond FLT_MAX -> identity.
- * w >= 0 only for |a| <= pi. */
+ * w >= 0 for |a| <= pi up to the rounding of |a|: w = cos(|a| / 2) is
+ * -4.4e-8 at |a| = float pi (3.14159274f > pi), and |a| rounds to it from
+ * 2 ulp below; beyond pi, w < 0 as the angle asks. */
 vsr_quat vsr_quat_from_rotvec(vsr_vec3 a);
 
 /* The seed's Q^-1(u) = 2 atan(|u_v| / u_r) u_hat (4.3), taking the short way:
- * |result| in [0, pi] (u and -u give the same vector; at exactly pi the sign
- * follows u_v). u need not be unit. Zero or non-finite u -> zero vector. */
+ * the angle in [0, pi] (float pi; u and -u give the same vector; at exactly
+ * pi the sign follows u_v); the vector's norm, rounded, may exceed it by 2
+ * ulp (3.1415932 at w = 0). u need not be unit. Zero or non-finite u -> zero
+ * vector. */
 vsr_vec3 vsr_quat_to_rotvec(vsr_quat u);
 
 /* Rotation by `angle` rad about `axis` (any length): cos(angle/2) +
@@ -95,12 +99,12 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
  * Shepperd's method picks a well-conditioned pivot (exact near pi about any
  * axis); shifted power steps on Bar-Itzhack's K matrix then make it the
  * eigenvector of K's largest eigenvalue (Davenport's q-method): one step and
- * a check for an orthogonal M or one with drift up to about 1e-5, a few for
- * a defect up to about 0.1. An M the
- * steps cannot settle or certify (far from any rotation) goes to Jacobi
- * sweeps on K. A non-orthogonal M is brought to a rotation's scale first
- * (|M|_F = sqrt(3); the nearest rotation does not change), so s R for any
- * s > 0 gives R. Where K's two largest eigenvalues nearly tie, the nearest
+ * a check for an orthogonal M or one with drift up to about 1e-5; up to four
+ * steps, certified by how far K is from rank one, for drift up to about
+ * 3e-2; beyond, power steps on M brought to a rotation's scale (|M|_F =
+ * sqrt(3); the nearest rotation does not change, so s R for any s > 0 gives
+ * R), a few for a defect up to about 0.1. An M those steps cannot settle or
+ * certify (far from any rotation) goes to Jacobi sweeps on K. Where K's two largest eigenvalues nearly tie, the nearest
  * rotation itself is ill-conditioned: the error grows as 1/gap (unit tests:
  * 1.4 eps times the relative gap). Unit norm always; non-finite or zero M ->
  * identity. */
