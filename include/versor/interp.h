@@ -25,7 +25,10 @@ vsr_quat vsr_quat_nlerp(vsr_quat a, vsr_quat b, float t);
  * the point at quaternion angle `phi` (half the rotation angle, 0..phi21)
  * along the great circle from U10 to U20; phi is clamped to [0, phi21] (a
  * non-finite phi gives U10). No shortest-arc flip (the seed's
- * form); vsr_quat_slerp is the usual shortest-path interface. */
+ * form); vsr_quat_slerp is the usual shortest-path interface. Near U20 = -U10
+ * the great circle itself is ill-conditioned (its direction is the vector
+ * part of U21, which then cancels): within 1e-7 of it the point can be far
+ * from the exact one for the float inputs; U20 = -U10 exactly gives U10. */
 vsr_quat vsr_quat_interp_seed(vsr_quat u10, vsr_quat u20, float phi);
 
 #endif

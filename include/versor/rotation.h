@@ -85,8 +85,8 @@ vsr_vec3 vsr_quat_to_rotvec(vsr_quat u);
 
 /* Rotation by `angle` rad about `axis` (any length): cos(angle/2) +
  * sin(angle/2) axis/|axis|, so w >= 0 only for |angle| <= pi (beyond, the
- * same rotation with w < 0, as the angle asks). Zero or non-finite axis or
- * angle -> identity. */
+ * same rotation with w < 0, as the angle asks; float pi, 3.14159274f, is
+ * beyond: w = -4.4e-8 there). Zero or non-finite axis or angle -> identity. */
 vsr_quat vsr_quat_from_axis_angle(vsr_vec3 axis, float angle);
 
 /* The direction cosine matrix of a unit u = q_ab: M v_b == vsr_quat_rotate(u, v_b),
