@@ -209,10 +209,18 @@ static vsr_can_slot *find_slot(vsr_can_asm *a, uint8_t counter)
     return NULL;
 }
 
-static int find_recent(const vsr_can_asm *a, uint8_t counter, uint64_t now)
+/* The emitted sample with this counter (and, for FD, seq; any seq: pass
+ * any_seq) that is still recent. Classic: within timeout_us (below 13
+ * periods) only one sample per counter can be, and the last 16 cover a
+ * whole counter cycle: a frame repeated late, after later samples left (a
+ * bus that delays a copy by a few periods), is found here instead of
+ * opening a slot that the next sample with that counter would then take
+ * for its own (node audit 2026-12-14: a late GYRO copy replaced the gyro of
+ * the sample 15 later). */
+static int find_recent(const vsr_can_asm *a, uint8_t counter, bool any_seq, uint32_t seq, uint64_t now)
 {
     for (unsigned i = 0; i < VSR_CAN_ASM_RECENT; i++)
-        if (a->recent[i].used && a->recent[i].counter == counter &&
+        if (a->recent[i].used && a->recent[i].counter == counter && (any_seq || a->recent[i].seq == seq) &&
             age(now, a->recent[i].rx_us) <= a->cfg.timeout_us) return (int)i;
     return -1;
 }
@@ -316,7 +324,7 @@ static vsr_can_result push_classic(vsr_can_asm *a, const vsr_can_msg *m, uint64_
         s = NULL;
     }
     if (s == NULL) {
-        int r = find_recent(a, m->counter, now);
+        int r = find_recent(a, m->counter, true, 0u, now);
         if (r >= 0) {
             if (m->type == VSR_CAN_MSG_MAG && !(a->recent[r].mask & bit)) { late_mag(a, r, m); return VSR_CAN_OK; }
             if (m->type != VSR_CAN_MSG_TIME || m->seq == a->recent[r].seq) { a->st.duplicates++; return VSR_CAN_E_DUPLICATE; }
@@ -335,8 +343,7 @@ static vsr_can_result push_classic(vsr_can_asm *a, const vsr_can_msg *m, uint64_
 
 static vsr_can_result push_fd(vsr_can_asm *a, const vsr_can_msg *m, uint64_t now)
 {
-    int r = find_recent(a, m->fd.counter, now);
-    if (r >= 0 && a->recent[r].seq == m->fd.seq) { a->st.duplicates++; return VSR_CAN_E_DUPLICATE; }
+    if (find_recent(a, m->fd.counter, false, m->fd.seq, now) >= 0) { a->st.duplicates++; return VSR_CAN_E_DUPLICATE; }
     emit(a, &m->fd, 1u << VSR_CAN_MSG_FD, 1u, now, now);
     return VSR_CAN_OK;
 }

@@ -66,17 +66,14 @@ bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg)
 {
     /* Zeroed bytewise: a zero temporary would put 2 KB on the stack at -O0. */
     for (size_t i = 0; i < sizeof *n; i++) ((unsigned char *)n)[i] = 0;
-    vsr_node_config c = vsr_node_config_default(cfg != NULL ? cfg->can.kind : VSR_IMU_RATE);
-    bool ok = true;
-    if (cfg != NULL) {
-        if (config_ok(cfg)) { c = *cfg; c.q0_nb = vsr_quat_normalize(cfg->q0_nb); }
-        else ok = false;
-    }
+    /* An invalid cfg (its node part or its assembler part): every default of
+     * its encoding (classic when the encoding itself is invalid). */
+    vsr_imu_kind kind = cfg != NULL && cfg->can.kind == VSR_IMU_DELTA ? VSR_IMU_DELTA : VSR_IMU_RATE;
+    vsr_node_config c = vsr_node_config_default(kind);
+    bool ok = cfg == NULL || (config_ok(cfg) && vsr_can_asm_init(&n->can, &cfg->can));
+    if (cfg != NULL && ok) { c = *cfg; c.q0_nb = vsr_quat_normalize(cfg->q0_nb); }
     n->cfg = c;
-    if (!vsr_can_asm_init(&n->can, &c.can)) {
-        ok = false;
-        n->cfg.can = n->can.cfg;
-    }
+    (void)vsr_can_asm_init(&n->can, &c.can);   /* valid by now */
     att_restart(n, c.q0_nb);
     n->q_good = c.q0_nb;
     n->h.period_us = c.period_us;
@@ -323,7 +320,17 @@ static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t
     n->seq_raw_prev = (uint16_t)(s->seq & 0xFFFFu);
     n->have_prev = true;
     n->cand = false;
+    n->invalid_run = 0;
     set_front(n, s);
+}
+
+/* What a sample in time order (taken, or counted invalid) brings besides its
+ * rate: the magnetometer reading, and the clip count when it is taken.
+ * Dropped samples (repeats, late copies) bring neither. */
+static void latch(vsr_node *n, const vsr_imu_sample *s, bool taken)
+{
+    if (s->has_mag && (s->valid & VSR_IMU_VALID_MAG)) { n->has_mag = true; n->mag_b = s->mag_b; n->mag_seq = s->seq; }
+    if (taken && (s->clip & VSR_IMU_CLIP_GYRO)) n->h.samples_clipped++;
 }
 
 /* rx: when the node takes s (the push or poll that released it: liveness);
@@ -332,7 +339,6 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
 {
     bool classic = n->cfg.can.kind == VSR_IMU_RATE;
     n->h.samples_in++;
-    if (s->has_mag && (s->valid & VSR_IMU_VALID_MAG)) { n->has_mag = true; n->mag_b = s->mag_b; n->mag_seq = s->seq; }
     bool ok_input = usable(s);
     vsr_vec3 zero = vsr_vec3_make(0.0f, 0.0f, 0.0f);
     uint32_t q = seq_unwrap(n, classic, s->seq);
@@ -355,17 +361,21 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         if (ahead) books_take(n, q);
         live(n, rx);
         set_front(n, s);
-        mark_degraded(n);
+        latch(n, s, false);
+        /* More than bridge_max in a row: the attitude is not propagated over
+         * that long (the next good sample comes after a long gap) */
+        if (n->invalid_run < 0xFFFFu) n->invalid_run++;
+        if (n->invalid_run > n->cfg.bridge_max) mark_invalid(n);
+        else mark_degraded(n);
         settle_status(n, false);
         emit_record(n, s, done, time_unwrap(n, classic, s->time_us), q, 0.0f, 0, false);
         return;
     }
-    if (s->clip & VSR_IMU_CLIP_GYRO) n->h.samples_clipped++;
-
     if (!n->have_prev && fresh) {
         if (ahead) books_take(n, q);
         else n->seq_top = q;   /* seq inconsistent with the invalid ones before */
         advance(n, s, classic, rx);
+        latch(n, s, true);
         n->h.samples_ok++;
         n->rate_last = classic ? s->gyro_b : zero;
         settle_status(n, false);
@@ -408,6 +418,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         if (ahead) books_take(n, q);
         else n->seq_top = q;   /* old seqs: the books restart here (have_top: a seq not ahead was counted) */
         advance(n, s, classic, rx);
+        latch(n, s, true);
         att_restart(n, n->q_good);
         mark_invalid(n);
         n->rate_last = classic ? s->gyro_b : zero;
@@ -415,8 +426,13 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         return;
     }
 
-    /* Missing samples: counted by seq when it is consistent, else by time.
-     * Gaps are classified by time once the period is known (by seq until then). */
+    /* Missing samples: by seq when it is consistent, by time otherwise. The
+     * books count seqs; a gap bridged (and, for delta-angles, the increments
+     * held over it) is the samples really missing: min(seq, time), so that
+     * an interval stretched by jitter, with no seq missing, is no gap (an
+     * integrating IMU's delta-angle covers it; it was taken twice before),
+     * and a seq glitch with time normal is none either. A long gap is judged
+     * by time (and max_gap_us): the attitude is not held across it. */
     bool seq_ok = seq_ahead(classic, sd);
     bool next = ahead && n->have_top && q - n->seq_top == 1u;   /* nothing in between */
     uint32_t per = n->h.period_us;
@@ -430,8 +446,9 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     }
     if (ahead) books_take(n, q);
     else { add_lost(n, miss_t); n->seq_top = q; }   /* seq inconsistent: the time gap */
+    uint64_t miss = seq_ok && per > 0 && sd - 1u < miss_t ? sd - 1u : miss_t;
     bool long_gap = d > max_gap_us(n) || miss_t > n->cfg.bridge_max;
-    bool bridged = !long_gap && miss_t > 0u;
+    bool bridged = !long_gap && miss > 0u;
 
     /* Learn the period from clean consecutive-seq intervals. */
     if (per == 0 && sd == 1u && !long_gap && next) {
@@ -440,9 +457,10 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     }
     if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;
     advance(n, s, classic, rx);
+    latch(n, s, true);
 
     float dt_s = interval_s(n, d);
-    uint16_t nb = (uint16_t)(bridged ? miss_t : 0u);
+    uint16_t nb = (uint16_t)(bridged ? miss : 0u);
     bool healthy = !bridged && !(s->clip & VSR_IMU_CLIP_GYRO);
     bool integrated = true;
     uint32_t rej0 = vsr_att_rejected(&n->att);
@@ -457,11 +475,13 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     } else {
         if (bridged) { n->h.gaps_bridged++; mark_degraded(n); }
         if (classic) vsr_att_add_rate(&n->att, s->gyro_b, dt_s);
-        else if (miss_t == 0u && dt_s > 0.0f) vsr_att_add_dtheta_dt(&n->att, s->dtheta_b, dt_s);   /* compensated (F9) */
-        else for (uint64_t i = 0; i <= miss_t; i++) vsr_att_add_dtheta(&n->att, s->dtheta_b); /* rate hold */
+        else if (miss == 0u && dt_s > 0.0f) vsr_att_add_dtheta_dt(&n->att, s->dtheta_b, dt_s);   /* compensated (F9) */
+        else for (uint64_t i = 0; i <= miss; i++) vsr_att_add_dtheta(&n->att, s->dtheta_b); /* rate hold */
     }
-    if (vsr_att_rejected(&n->att) != rej0) {
-        n->h.att_rejected += vsr_att_rejected(&n->att) - rej0;
+    if (vsr_att_rejected(&n->att) != rej0) {   /* one sample, however many increments it fed */
+        n->h.att_rejected++;
+        integrated = false;
+        dt_s = 0.0f;
         mark_invalid(n);
         healthy = false;
     }
@@ -472,7 +492,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     if (classic) {
         n->rate_last = s->gyro_b;
     } else {
-        float h = per > 0 ? (float)per * 1e-6f : (long_gap ? 0.0f : dt_s / (float)(miss_t + 1u));
+        float h = per > 0 ? (float)per * 1e-6f : (long_gap || !integrated ? 0.0f : dt_s / (float)(miss + 1u));
         n->rate_last = h > 0.0f ? vsr_vec3_scale(s->dtheta_b, 1.0f / h) : zero;
         if (!vsr_vec3_is_finite(n->rate_last)) n->rate_last = zero;
     }

@@ -571,6 +571,7 @@ static void asm_interleave_reorder(void)
 
     /* MAG first, then TIME/GYRO/ACCEL: the reading is in the sample. MAG after
      * ACCEL but before the pop: patched into the queued sample. */
+    t += 20000;   /* past timeout_us: the samples with these counters 15 back are no longer recent */
     vsr_imu_sample m = rate_sample(100, &r);
     m.has_mag = true; m.mag_b = v3(1.0f, 2.0f, 3.0f);
     vsr_can_frame fm[4];
@@ -1129,6 +1130,43 @@ static void asm_slot_pressure(void)
  * frames whose counters no live sample has yet): a fifth one arriving while
  * a sample is assembling pushes out the stale slot started longest ago, not
  * the live sample, although that one has the smallest key. */
+/* A frame repeated a few periods late (a bus that delays a copy), after
+ * later samples left: a duplicate, never part of the sample 15 later with
+ * the same counter. Before the 2026-12-14 node audit only 2 emitted samples
+ * were remembered: sample 20's GYRO copy, 7 ms late, opened a slot of its
+ * own, and sample 35 (same counter, 8 ms later) took its gyro from it. FD:
+ * a copy of any of the last 16 samples is a duplicate too. */
+static void asm_late_copy_not_joined(void)
+{
+    vt_rng r = vt_rng_make(77);
+    vsr_can_ids ids = vsr_can_ids_default();
+    static vsr_imu_sample s[40];
+    static vsr_can_frame f[40][4];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    for (int k = 0; k < 40; k++) { s[k] = rate_sample((uint32_t)k, &r); vsr_can_encode_classic(&ids, &s[k], f[k]); }
+    int bad = 0, got = 0;
+    vsr_imu_sample o;
+    for (int k = 0; k < 40; k++) {
+        uint64_t t0 = 1000000u + (uint64_t)k * 1000u;
+        for (int i = 0; i < 3; i++) (void)vsr_can_asm_push(&A, &f[k][i], t0 + (uint64_t)i * 50u);
+        if (k == 27) VT_CHECK(vsr_can_asm_push(&A, &f[20][1], t0 + 500u) == VSR_CAN_E_DUPLICATE);
+        while (vsr_can_asm_pop(&A, &o)) { if (got >= 40 || !same_rate_sample(&o, &s[got])) bad++; got++; }
+    }
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    VT_CHECK(bad == 0 && got == 40 && st->duplicates == 1 && st->incomplete_samples == 0 && balanced(st));
+
+    vsr_can_asm_config cfg = vsr_can_asm_config_default(VSR_IMU_DELTA);
+    VT_CHECK(vsr_can_asm_init(&A, &cfg));
+    vsr_can_frame fd[20];
+    for (int k = 0; k < 20; k++) {
+        vsr_imu_sample d = delta_sample((uint32_t)k, &r);
+        vsr_can_encode_fd(&ids, &d, &fd[k]);
+        VT_CHECK(vsr_can_asm_push(&A, &fd[k], 1000000u + (uint64_t)k * 500u) == VSR_CAN_OK);
+        if (k == 18) VT_CHECK(vsr_can_asm_push(&A, &fd[3], 1000000u + (uint64_t)k * 500u + 100u) == VSR_CAN_E_DUPLICATE);   /* 15 back */
+    }
+    VT_CHECK(vsr_can_asm_stats_get(&A)->duplicates == 1 && vsr_can_asm_stats_get(&A)->samples_ok == 20);
+}
+
 static void asm_slot_pressure_stale(void)
 {
     vsr_can_frame f0[4], live[4], stale[4][4];
@@ -1378,6 +1416,7 @@ void suite_can(void)
     asm_held_beyond_max_hold();
     asm_release_before_next_frame();
     asm_slot_pressure();
+    asm_late_copy_not_joined();
     asm_slot_pressure_stale();
     asm_slot_pressure_keeps_order();
     asm_new_sample_same_counter();

@@ -695,9 +695,11 @@ static void late_copies_after_stall(void)
         }
         const vsr_node_health *h = vsr_node_get_health(&N);
         VT_CHECK(h->stale_events == 1 && vsr_node_get_status(&N) == VSR_NODE_INVALID);
-        /* The 40 samples of the stall arrive at once, then copies of 63..67. */
+        /* The 40 samples of the stall arrive at once, then copies of 40..44
+         * (older than the 16 samples the assembler remembers: they reach the
+         * node, which drops them as time_backwards). */
         for (int k = 0; k < 40; k++) { sent[ns] = next_sample(&se, w, P); deliver(&se, &sent[ns++], 20u, true); }
-        for (int k = 63 - 30; k <= 67 - 30; k++) deliver(&se, &sent[30 + k], 20u, false);
+        for (int k = 40 - 30; k <= 44 - 30; k++) deliver(&se, &sent[30 + k], 20u, false);
         VT_CHECK(h->time_backwards == 5 && h->resyncs == 0 && LAST.seq == sent[ns - 1].seq);
         for (int k = 0; k < 25; k++) {
             sent[ns] = next_sample(&se, w, P);
@@ -776,7 +778,10 @@ static void invalid_repeated_and_reordered(void)
         /* Three invalid ones, a late copy of the first, then a good one. */
         vsr_imu_sample a[3];
         for (int k = 0; k < 3; k++) { a[k] = next_sample(&se, w, 1000u); a[k].flags = VSR_IMU_F_FAULT; push_frames(&se, &a[k]); }
-        push_frames(&se, &a[0]);
+        vsr_imu_sample a0 = a[0];                            /* under the next counter: past the assembler */
+        a0.counter = se.counter;
+        se.counter = vsr_can_counter_next(kd, se.counter);
+        push_frames(&se, &a0);
         VT_CHECK(h->samples_invalid == 3 && h->time_backwards == 1 && h->can.duplicates == 0);
         send(&se, w, 1000u);
         VT_CHECK(LAST.bridged == 3 && LAST.integrated && h->samples_lost == 0);
@@ -1183,10 +1188,12 @@ static void gaps_while_learning(void)
     VT_CHECK(h->gaps_long == 1 && LAST.rate_b.x == 0.0f && LAST.rate_b.y == 0.0f && LAST.rate_b.z == 0.0f);
 }
 
-/* Gaps by time once the period is known: the interval rounded to the
- * nearest number of periods (1.6 periods: one missing; 1.4 and 0.4: none);
- * bridge_max missing is still bridged; a configured max_gap_us is itself no
- * long gap. */
+/* Gaps are the samples really missing: by seq when it is consistent (an
+ * interval stretched by jitter, 1.6 periods with no seq missing, is no gap;
+ * before the 2026-12-14 node audit it was bridged, and an FD delta-angle was
+ * then taken twice), capped by time (1.4 periods with a seq skipped by 3:
+ * none); bridge_max missing is still bridged; a configured max_gap_us is
+ * itself no long gap, and beyond it an interval is long whatever the seq. */
 static void gaps_by_time(void)
 {
     const vsr_node_health *h = vsr_node_get_health(&N);
@@ -1194,24 +1201,47 @@ static void gaps_by_time(void)
     sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
     for (int k = 0; k < 30; k++) send(&se, w, 1000u);
     send(&se, w, 1600u);
-    VT_CHECK(LAST.bridged == 1 && h->gaps_bridged == 1 && h->samples_lost == 0);
+    VT_CHECK(LAST.bridged == 0 && h->gaps_bridged == 0 && h->samples_lost == 0 && LAST.status == VSR_NODE_VALID);
     send(&se, w, 1400u);
-    VT_CHECK(LAST.bridged == 0 && h->gaps_bridged == 1);
+    VT_CHECK(LAST.bridged == 0 && h->gaps_bridged == 0);
     send(&se, w, 400u);
-    VT_CHECK(LAST.bridged == 0 && h->gaps_bridged == 1 && LAST.integrated);
+    VT_CHECK(LAST.bridged == 0 && h->gaps_bridged == 0 && LAST.integrated);
+    (void)next_sample(&se, w, 0u);
+    (void)next_sample(&se, w, 0u);
+    send(&se, w, 1400u);                                   /* 3 seqs on in 1.4 periods: none bridged */
+    VT_CHECK(LAST.bridged == 0 && h->gaps_bridged == 0 && h->samples_lost == 2);   /* the books count seqs */
     for (int k = 0; k < 5; k++) (void)next_sample(&se, w, 1000u);
     send(&se, w, 1000u);                                   /* exactly bridge_max missing */
-    VT_CHECK(LAST.bridged == 5 && h->gaps_bridged == 2 && h->gaps_long == 0);
+    VT_CHECK(LAST.bridged == 5 && h->gaps_bridged == 1 && h->gaps_long == 0);
 
     vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
     c.period_us = 1000; c.max_gap_us = 3000;
     reset(&c);
     se = sensor_make(VSR_IMU_RATE, 0, 0);
     for (int k = 0; k < 30; k++) send(&se, w, 1000u);
-    send(&se, w, 3000u);                                   /* = max_gap_us: bridged */
+    for (int k = 0; k < 2; k++) (void)next_sample(&se, w, 1000u);
+    send(&se, w, 1000u);                                   /* = max_gap_us: bridged */
     VT_CHECK(h->gaps_long == 0 && LAST.bridged == 2);
-    send(&se, w, 3001u);                                   /* beyond: long */
+    send(&se, w, 3001u);                                   /* beyond: long, though no seq is missing */
     VT_CHECK(h->gaps_long == 1);
+
+    /* FD at 1 kHz with +-30 % jitter and the period learned (the shortest
+     * interval, about 700 us, so intervals from 1050 us looked like two
+     * periods): no gap, and every delta-angle is taken once (the audit saw
+     * +27 % of the angle) */
+    c = vsr_node_config_default(VSR_IMU_DELTA);
+    reset(&c);
+    se = sensor_make(VSR_IMU_DELTA, 0, 0);
+    vt_rng r = vt_rng_make(61);
+    double angle = 0.0;
+    vsr_vec3 wf = v3(0.2f, 0.0f, 0.0f);
+    for (int k = 0; k < 600; k++) {
+        uint32_t dt = k < 10 ? 700u : (uint32_t)vt_rng_uniform(&r, 700.0, 1300.0);   /* learns 700 */
+        vsr_imu_sample smp = send(&se, wf, dt);
+        if (k > 0) angle += smp.dtheta_b.x;                /* the first sample starts the timeline */
+    }
+    VT_CHECK(h->gaps_bridged == 0 && h->gaps_long == 0 && h->period_us > 0 && LAST.status == VSR_NODE_VALID);
+    VT_NEAR(vsr_quat_angle(vsr_node_attitude(&N)), angle, 1e-5);
 
     /* FD, seq standing still over a 2^32 us jump: lost by time, round(d / period) - 1. */
     se = start_1khz(VSR_IMU_DELTA, 0, 0);
@@ -1241,8 +1271,9 @@ static void gaps_by_time(void)
     reset(&c);
     se = sensor_make(VSR_IMU_RATE, 0, 0);
     for (int k = 0; k < 30; k++) send(&se, w, 1u);
-    send(&se, w, 4u);
-    VT_CHECK(LAST.bridged == 3 && h->samples_lost == 0);
+    for (int k = 0; k < 3; k++) (void)next_sample(&se, w, 1u);
+    send(&se, w, 1u);
+    VT_CHECK(LAST.bridged == 3 && h->samples_lost == 3);
 }
 
 /* The period: learned from exactly the first 8 consecutive-seq intervals
@@ -1428,6 +1459,17 @@ static void mag_latched(void)
     VT_CHECK(LAST.seq == bad.seq && LAST.has_mag && LAST.mag_seq == s.seq);   /* ignored */
     VT_NEAR(LAST.mag_b.x, 20.0, 1e-4);
 
+    /* a late copy of an older sample with a reading is dropped (time
+     * backwards): it does not replace the newest reading (node audit) */
+    vsr_imu_sample old = s;
+    old.mag_b = v3(-50.0f, 0.0f, 0.0f);
+    old.counter = se.counter;
+    se.counter = vsr_can_counter_next(se.kind, se.counter);
+    push_mag_first(&se, &old);
+    send(&se, w, 1000u);
+    VT_CHECK(LAST.has_mag && LAST.mag_seq == s.seq && vsr_node_get_health(&N)->time_backwards == 1);
+    VT_NEAR(LAST.mag_b.x, 20.0, 1e-4);
+
     vsr_imu_sample late = next_sample(&se, w, 1000u);       /* frames in identifier order */
     late.has_mag = true;
     late.mag_b = v3(-7.0f, 8.0f, 9.0f);
@@ -1473,12 +1515,21 @@ static void invalid_sample_effects(void)
     push_frames(&se, &g2);
     VT_CHECK(h->samples_invalid == 2 && h->time_backwards == 1 && h->dup_samples == 0);
 
+    for (int k = 0; k < 45; k++) send(&se, w, 1000u);       /* healthy again */
+    uint32_t inv0 = h->samples_invalid;
+    int st_bad = 0;
     for (int k = 0; k < 100; k++) {                         /* 100 ms of invalid samples only */
         vsr_imu_sample x = next_sample(&se, w, 1000u);
         x.flags = VSR_IMU_F_FAULT;
         push_frames(&se, &x);
+        /* the first bridge_max (5) are DEGRADED; past them the attitude is not
+         * being propagated: INVALID (before the 2026-12-14 node audit a fault
+         * run stayed DEGRADED with a frozen attitude however long it lasted) */
+        if (LAST.status != (k < 5 ? VSR_NODE_DEGRADED : VSR_NODE_INVALID)) st_bad++;
     }
-    VT_CHECK(h->samples_invalid == 102 && h->stale_events == 0);
+    VT_CHECK(inv0 == 2 && h->samples_invalid == 102 && h->stale_events == 0 && st_bad == 0);
+    send(&se, w, 1000u);                                     /* after a long gap: restarts */
+    VT_CHECK(h->gaps_long == 1 && LAST.status == VSR_NODE_INVALID && !LAST.integrated);
 }
 
 /* The first sample taken may not be after the invalid ones before it: one
@@ -1510,9 +1561,14 @@ static void att_rejected_counted(void)
     send(&se, huge, 1000u);
     VT_CHECK(h->att_rejected == 1 && LAST.status == VSR_NODE_INVALID && h->invalid_periods == 1);
     VT_CHECK(same_q(q, LAST.q_nb));
+    VT_CHECK(!LAST.integrated && LAST.dt_s == 0.0f);        /* the record says so (node audit) */
     send(&se, huge, 1000u);
     VT_CHECK(h->att_rejected == 2);
-    VT_CHECK(clears_after_healthy_n(&se, w, VSR_NODE_INVALID));
+    for (int k = 0; k < 3; k++) (void)next_sample(&se, huge, 1000u);
+    send(&se, huge, 1000u);                                  /* after 3 missing: four increments fed, one sample */
+    VT_CHECK(h->att_rejected == 3 && !LAST.integrated && LAST.bridged == 3);
+    for (int k = 0; k < 20; k++) send(&se, w, 1000u);        /* INVALID counts down first, then the bridge's DEGRADED */
+    VT_CHECK(clears_after_healthy_n(&se, w, VSR_NODE_DEGRADED));
 }
 
 /* A clipped gyro: DEGRADED for healthy_n samples after it. */
@@ -1521,9 +1577,17 @@ static void clipped_degrades(void)
     sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
     vsr_vec3 w = exact_rate(10, 0, 0);
     for (int k = 0; k < 30; k++) send(&se, w, 1000u);
-    send(&se, v3(40.0f, 0.0f, 0.0f), 1000u);
+    vsr_imu_sample c = send(&se, v3(40.0f, 0.0f, 0.0f), 1000u);
     VT_CHECK(LAST.status == VSR_NODE_DEGRADED && vsr_node_get_health(&N)->samples_clipped == 1);
-    VT_CHECK(clears_after_healthy_n(&se, w, VSR_NODE_DEGRADED));
+    send(&se, w, 1000u);
+    c.counter = se.counter;                                  /* a late copy (new frame counter), dropped */
+    se.counter = vsr_can_counter_next(se.kind, se.counter);
+    push_frames(&se, &c);
+    VT_CHECK(vsr_node_get_health(&N)->time_backwards == 1 && vsr_node_get_health(&N)->samples_clipped == 1);
+    int bad = 0;
+    for (int k = 0; k < 18; k++) { send(&se, w, 1000u); if (LAST.status != VSR_NODE_DEGRADED) bad++; }
+    send(&se, w, 1000u);                                     /* the 20th healthy one after the clip */
+    VT_CHECK(bad == 0 && LAST.status == VSR_NODE_VALID);
 }
 
 /* A non-finite or non-unit attitude out of the integrator (not expected:
@@ -1617,6 +1681,20 @@ static void api_corners(void)
     VT_CHECK(vsr_node_init(&N, &c) && vsr_node_attitude(&N).w == 1.0f);
     c.can.ids.fd_id = c.can.ids.classic_base + 1u;
     VT_CHECK(!vsr_node_init(&N, &c));
+    /* an invalid cfg: every default of its encoding (node.h), the FD ones for
+     * an FD cfg whose assembler part is bad (it fell back to classic, keeping
+     * the rest of the invalid cfg, before the 2026-12-14 node audit) */
+    vsr_node_config d = vsr_node_config_default(VSR_IMU_DELTA);
+    d.can.ids.fd_id = d.can.ids.classic_base + 1u;
+    d.healthy_n = 7;
+    VT_CHECK(!vsr_node_init(&N, &d) && N.cfg.can.kind == VSR_IMU_DELTA && N.cfg.healthy_n == 20 &&
+             N.cfg.can.ids.fd_id == vsr_can_ids_default().fd_id);
+    d = vsr_node_config_default(VSR_IMU_DELTA);
+    d.can.timeout_us = 0;
+    VT_CHECK(!vsr_node_init(&N, &d) && N.cfg.can.kind == VSR_IMU_DELTA && N.can.cfg.timeout_us > 0);
+    d = vsr_node_config_default(VSR_IMU_DELTA);
+    d.resync_n = 0;
+    VT_CHECK(!vsr_node_init(&N, &d) && N.cfg.can.kind == VSR_IMU_DELTA && N.cfg.resync_n == 5);
     VT_CHECK(vsr_node_init(&N, NULL) && N.cfg.can.kind == VSR_IMU_RATE);
     VT_CHECK(vsr_node_latest(&N) == NULL && vsr_node_get_status(&N) == VSR_NODE_INVALID);
 

@@ -230,7 +230,9 @@ const char *vsr_can_result_name(vsr_can_result r);
 
 #define VSR_CAN_ASM_SLOTS  4u   /* partial classic samples kept at once */
 #define VSR_CAN_ASM_QUEUE  4u   /* completed samples waiting for vsr_can_asm_pop */
-#define VSR_CAN_ASM_RECENT 2u   /* emitted samples remembered to spot duplicates / late MAG */
+#define VSR_CAN_ASM_RECENT 16u  /* emitted samples remembered to spot duplicates / late MAG:
+                                   more than a classic counter cycle (15), so a late copy of
+                                   any frame within timeout_us of its sample is recognised */
 
 typedef struct {
     vsr_imu_kind kind;       /* which encoding this node listens to: VSR_IMU_RATE

@@ -28,10 +28,11 @@ typedef enum {
     VSR_NODE_VALID    = 0,   /* healthy input, attitude propagated */
     VSR_NODE_DEGRADED = 1,   /* propagated, but a gap was bridged, a value clipped or a
                                 sensor-invalid sample skipped, and healthy_n healthy samples
-                                have not passed since that or since INVALID ended, whichever
-                                is later (INVALID counts down first: up to 2 healthy_n) */
+                                have not passed since that, counting only those after INVALID
+                                ended (INVALID counts down first: up to 2 healthy_n in all) */
     VSR_NODE_INVALID  = 2    /* start-up, long gap, stale input, resync, a step the
-                                integrator refused (att_rejected) or a numeric fault
+                                integrator refused (att_rejected), more than bridge_max
+                                sensor-invalid samples in a row, or a numeric fault
                                 within the last healthy_n samples: do not trust */
 } vsr_node_status;
 
@@ -44,15 +45,18 @@ typedef struct {
     vsr_quat q0_nb;           /* attitude at the first sample's time; identity default */
     uint32_t period_us;       /* nominal sample period; 0 (default) = learn it as the
                                  shortest of the first 8 consecutive-seq intervals */
-    uint16_t bridge_max;      /* gaps of up to this many missing samples are bridged;
-                                 default 5 */
+    uint16_t bridge_max;      /* gaps of up to this many missing samples (by seq, capped by
+                                 the elapsed time: jitter is no gap) are bridged, and up to
+                                 this many sensor-invalid ones in a row; default 5 */
     uint16_t healthy_n;       /* healthy samples before DEGRADED/INVALID clear; default 20 */
     uint16_t resync_n;        /* consecutive, mutually consistent samples older than the
                                  current time that make the node accept them as its new
                                  timeline (sensor reset, or a bogus jump ahead); default 5.
                                  Old samples (seq already counted, below) join such a run
                                  only once the timeline has accepted nothing for stale_us:
-                                 late copies and replays never resync a live stream */
+                                 late copies and replays never resync a live stream (but a
+                                 classic replay older than 2^15 samples is beyond the u16
+                                 seq's window and looks like a restarted sensor) */
     uint32_t max_gap_us;      /* any interval longer than this is a long gap; 0 (default)
                                  = automatic: 100 ms while the period is unknown, then
                                  only the bridge_max rule. Also bounds the spacing
@@ -80,9 +84,12 @@ typedef struct {
     float    dt_s;            /* sensor time integrated for this sample, s (0: none) */
     uint16_t bridged;         /* missing samples bridged just before this one */
     bool     integrated;      /* false: the sample was not used for the attitude
-                                 (first sample, sensor-invalid, after a long gap) */
+                                 (first sample, sensor-invalid, classic after a long gap,
+                                 a step the integrator refused; dt_s is then 0) */
     vsr_imu_sample sample;    /* the decoded sample (wire time_us/seq, raw flags) */
-    bool     has_mag;         /* mag_b holds the newest magnetometer reading */
+    bool     has_mag;         /* mag_b holds the newest magnetometer reading (of a sample
+                                 in time order: dropped repeats and late copies do not
+                                 replace it) */
     vsr_vec3 mag_b;           /* uT; from this sample or a MAG frame that came late */
     uint32_t mag_seq;         /* wire seq of the sample the reading was latched with */
 } vsr_node_output;
@@ -113,13 +120,14 @@ typedef struct {
     uint32_t samples_ok;       /* accepted in time order (integrated, or used to start) */
     uint32_t samples_lost;     /* seqs passed over: a later seq arrived first (by time when
                                   the seq is inconsistent, e.g. not ahead of the newest) */
-    uint32_t dup_samples;      /* same seq and time as the newest sample taken or counted
-                                  invalid: dropped */
+    uint32_t dup_samples;      /* same seq and time as the newest sample taken (for a
+                                  sensor-invalid one: taken or counted invalid): dropped */
     uint32_t time_backwards;   /* time not after the newest sample taken or counted
                                   invalid: dropped (resync_n consistent ones: a resync) */
     uint32_t samples_invalid;  /* sensor fault flag or gyro/dtheta invalid: not integrated */
-    uint32_t samples_clipped;  /* gyro/dtheta clip bits set: integrated, DEGRADED */
-    uint32_t gaps_bridged;     /* gaps of 1..bridge_max missing samples, bridged */
+    uint32_t samples_clipped;  /* samples taken with gyro/dtheta clip bits set: integrated, DEGRADED */
+    uint32_t gaps_bridged;     /* gaps of 1..bridge_max missing samples (by seq, capped by
+                                  time), bridged */
     uint32_t gaps_long;        /* longer gaps: not integrated across, INVALID */
     uint32_t invalid_periods;  /* times the status entered INVALID (start-up not counted) */
     uint32_t stale_events;     /* times the input went stale */
@@ -154,6 +162,7 @@ typedef struct {
     uint32_t learn_min;
     uint8_t  learn_n;
     uint16_t invalid_left, degraded_left;
+    uint16_t invalid_run;     /* sensor-invalid samples since the last one taken */
     bool     have_top;
     uint32_t seq_top;         /* the books: every seq up to this one is counted once */
     uint64_t front_raw;       /* the newest sample taken or counted invalid: wire time */
@@ -170,8 +179,10 @@ typedef struct {
                                  left out so far, fed into the next interval */
 } vsr_node;
 
-/* Initialises n (cfg NULL: classic defaults). Returns false, and uses the
- * defaults of cfg->can.kind, when cfg is invalid. */
+/* Initialises n (cfg NULL: classic defaults). Returns false, and uses every
+ * default of cfg->can.kind (classic when that is invalid too), when cfg is
+ * invalid: its node part or its assembler part (can: identifiers, timeout,
+ * max_hold). */
 bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg);
 /* Feeds one received frame (rx_time_us: host monotonic us). Returns the
  * number of new output records (usually 0 or 1; more when held samples are
