@@ -1274,6 +1274,34 @@ static void gaps_by_time(void)
     for (int k = 0; k < 3; k++) (void)next_sample(&se, w, 1u);
     send(&se, w, 1u);
     VT_CHECK(LAST.bridged == 3 && h->samples_lost == 3);
+    send(&se, w, 4u);                                      /* consecutive seq: no gap */
+    VT_CHECK(LAST.bridged == 0 && h->gaps_long == 0);
+    send(&se, w, 10u);                                     /* 9 periods missing by time: long */
+    VT_CHECK(h->gaps_long == 1);
+
+    /* By time at 1 kHz (consecutive seq): 6.4 periods is 5 missing, no long
+     * gap; 6.6 rounds to 6 missing: long. Seq standing still 0.4 periods on:
+     * nothing lost. */
+    se = start_1khz(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    send(&se, w, 6400u);
+    VT_CHECK(h->gaps_long == 0 && LAST.bridged == 0 && LAST.integrated);
+    send(&se, w, 6600u);
+    VT_CHECK(h->gaps_long == 1);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    vsr_imu_sample still = next_sample(&se, w, 400u);
+    still.seq = LAST.sample.seq;
+    push_frames(&se, &still);
+    VT_CHECK(h->samples_lost == 0 && LAST.integrated);
+
+    /* FD at a configured 1-us period: the rate is dtheta / period */
+    c = vsr_node_config_default(VSR_IMU_DELTA);
+    c.period_us = 1;
+    reset(&c);
+    se = sensor_make(VSR_IMU_DELTA, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, v3(1.0f, 0.0f, 0.0f), 1u);
+    send(&se, v3(1.0f, 0.0f, 0.0f), 2u);                   /* dtheta 2e-6 over 2 us, no seq missing */
+    VT_NEAR(LAST.rate_b.x, 2.0, 1e-5);
 }
 
 /* The period: learned from exactly the first 8 consecutive-seq intervals
@@ -1430,6 +1458,35 @@ static void push_mag_first(sensor *se, const vsr_imu_sample *s)
     for (int i = 0; i < 4; i++) (void)vsr_node_push_frame(&N, &f[order[i]], se->rx_us += 50u);
     se->rx_us += 800u;
     drain_out();
+}
+
+/* What a sample in time order brings besides its rate (node.c latch): the
+ * first sample's, a sensor-invalid one's and a resync sample's magnetometer
+ * reading is latched; clip bits count for samples taken only. */
+static void latch_paths(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 0, 0);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_vec3 w = exact_rate(1, 2, 3);
+    vsr_imu_sample f = next_sample(&se, v3(40.0f, 0.0f, 0.0f), 1000u);   /* clipped */
+    f.has_mag = true; f.mag_b = v3(10.0f, 0.0f, 0.0f);
+    push_mag_first(&se, &f);
+    VT_CHECK(h->samples_ok == 1 && LAST.has_mag && LAST.mag_seq == f.seq && h->samples_clipped == 1);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    vsr_imu_sample b = next_sample(&se, v3(40.0f, 0.0f, 0.0f), 1000u);
+    b.flags = VSR_IMU_F_FAULT; b.has_mag = true; b.mag_b = v3(20.0f, 0.0f, 0.0f);
+    push_mag_first(&se, &b);
+    VT_CHECK(h->samples_invalid == 1 && LAST.has_mag && LAST.mag_seq == b.seq && h->samples_clipped == 1);
+    VT_NEAR(LAST.mag_b.x, 20.0, 1e-3);
+    for (int k = 0; k < 30; k++) send(&se, w, 1000u);
+    /* seq going on, time 1 s back (a sensor clock reset): the fifth resyncs */
+    se.t_us -= 1000000u;
+    for (int k = 0; k < 4; k++) send(&se, w, 1000u);
+    vsr_imu_sample r5 = next_sample(&se, v3(40.0f, 0.0f, 0.0f), 1000u);
+    r5.has_mag = true; r5.mag_b = v3(30.0f, 0.0f, 0.0f);
+    push_mag_first(&se, &r5);
+    VT_CHECK(h->resyncs == 1 && LAST.seq == r5.seq && LAST.has_mag && LAST.mag_seq == r5.seq && h->samples_clipped == 2);
+    VT_NEAR(LAST.mag_b.x, 30.0, 1e-3);
 }
 
 /* The magnetometer (docs/lcm.md has_mag): a valid reading in a sample is
@@ -1827,6 +1884,7 @@ void suite_node(void)
     classic_half_range();
     stale_boundaries();
     mag_latched();
+    latch_paths();
     invalid_sample_effects();
     first_good_behind_invalid();
     att_rejected_counted();
