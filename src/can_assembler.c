@@ -88,15 +88,19 @@ bool vsr_can_asm_pop_mag(vsr_can_asm *a, vsr_can_mag *out)
 
 /* ---- emission --------------------------------------------------------- */
 
+/* Emitted samples are remembered by counter: slot counter mod 16, so the
+ * last 16 consecutive counters (all 15 classic ones) have slots of their
+ * own, and a slot always holds the newest sample with its counter. */
+static unsigned recent_slot(uint8_t counter) { return counter % VSR_CAN_ASM_RECENT; }
+
 static void remember(vsr_can_asm *a, const vsr_imu_sample *s, uint8_t mask, uint64_t now)
 {
-    unsigned i = a->recent_next;
+    unsigned i = recent_slot(s->counter);
     a->recent[i].rx_us = now;
     a->recent[i].seq = s->seq;
     a->recent[i].counter = s->counter;
     a->recent[i].mask = mask;
     a->recent[i].used = 1;
-    a->recent_next = (uint8_t)((i + 1u) % VSR_CAN_ASM_RECENT);
 }
 
 /* A sample leaves: into the queue (dropping the oldest if nobody popped)
@@ -211,7 +215,7 @@ static vsr_can_slot *find_slot(vsr_can_asm *a, uint8_t counter)
 
 /* The emitted sample with this counter (and, for FD, seq; any seq: pass
  * any_seq) that is still recent. Classic: within timeout_us (below 13
- * periods) only one sample per counter can be, and the last 16 cover a
+ * periods) only one sample per counter can be, and the 16 slots cover a
  * whole counter cycle: a frame repeated late, after later samples left (a
  * bus that delays a copy by a few periods), is found here instead of
  * opening a slot that the next sample with that counter would then take
@@ -219,9 +223,9 @@ static vsr_can_slot *find_slot(vsr_can_asm *a, uint8_t counter)
  * the sample 15 later). */
 static int find_recent(const vsr_can_asm *a, uint8_t counter, bool any_seq, uint32_t seq, uint64_t now)
 {
-    for (unsigned i = 0; i < VSR_CAN_ASM_RECENT; i++)
-        if (a->recent[i].used && a->recent[i].counter == counter && (any_seq || a->recent[i].seq == seq) &&
-            age(now, a->recent[i].rx_us) <= a->cfg.timeout_us) return (int)i;
+    unsigned i = recent_slot(counter);   /* one look: no scan per frame */
+    if (a->recent[i].used && a->recent[i].counter == counter && (any_seq || a->recent[i].seq == seq) &&
+        age(now, a->recent[i].rx_us) <= a->cfg.timeout_us) return (int)i;
     return -1;
 }
 

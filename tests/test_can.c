@@ -1167,6 +1167,46 @@ static void asm_late_copy_not_joined(void)
     VT_CHECK(vsr_can_asm_stats_get(&A)->duplicates == 1 && vsr_can_asm_stats_get(&A)->samples_ok == 20);
 }
 
+/* The remembered samples by counter (slot counter mod 16): slot 0 works
+ * like any other (a classic duplicate and a late MAG of counter 0; FD
+ * copies of counters 0 and 16). A new sample that reuses a counter frees
+ * the old sample's memory: after its slot is pushed out, its next frame
+ * opens a slot of its own, it is no duplicate of the old sample. */
+static void asm_recent_slots(void)
+{
+    vsr_can_frame f[4], g[4], h[5][4];
+    uint32_t seqs[8];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    VT_CHECK(frames_of(30, 0, true, f) == 4);
+    push_range(f, 0, 3, 1000);                                   /* TIME, GYRO, ACCEL: out */
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 30u);
+    VT_CHECK(vsr_can_asm_push(&A, &f[1], 1100) == VSR_CAN_E_DUPLICATE);
+    VT_CHECK(vsr_can_asm_push(&A, &f[3], 1200) == VSR_CAN_OK && vsr_can_asm_stats_get(&A)->mag_late == 1);
+
+    frames_of(40, 3, false, g);
+    push_range(g, 0, 3, 2000);                                   /* counter 3: out */
+    VT_CHECK(pop_seqs(seqs, 8) == 1);
+    frames_of(41, 3, false, h[0]);                               /* counter 3 again, a new seq */
+    push_range(h[0], 0, 1, 2100);
+    for (int k = 1; k < 5; k++) { frames_of(41u + (uint32_t)k, (uint8_t)(3 + k), false, h[k]); push_range(h[k], 0, 1, 2100u + (uint64_t)k); }
+    /* four slots: the counter-3 sample (started first) was pushed out */
+    uint32_t dup0 = vsr_can_asm_stats_get(&A)->duplicates;
+    VT_CHECK(vsr_can_asm_push(&A, &h[0][1], 2200) == VSR_CAN_OK && vsr_can_asm_stats_get(&A)->duplicates == dup0);
+
+    vsr_can_asm_config cfg = vsr_can_asm_config_default(VSR_IMU_DELTA);
+    VT_CHECK(vsr_can_asm_init(&A, &cfg));
+    vsr_can_ids ids = vsr_can_ids_default();
+    vt_rng r = vt_rng_make(79);
+    vsr_can_frame fd[2];
+    for (int k = 0; k < 2; k++) {
+        vsr_imu_sample d = delta_sample((uint32_t)(16 * k), &r);   /* counters 0 and 16: slot 0 */
+        vsr_can_encode_fd(&ids, &d, &fd[k]);
+        VT_CHECK(vsr_can_asm_push(&A, &fd[k], 3000u + (uint64_t)k * 100u) == VSR_CAN_OK);
+        VT_CHECK(vsr_can_asm_push(&A, &fd[k], 3050u + (uint64_t)k * 100u) == VSR_CAN_E_DUPLICATE);
+    }
+    VT_CHECK(vsr_can_asm_push(&A, &fd[0], 3300) == VSR_CAN_OK);   /* counter 0's slot now holds 16's */
+}
+
 static void asm_slot_pressure_stale(void)
 {
     vsr_can_frame f0[4], live[4], stale[4][4];
@@ -1417,6 +1457,7 @@ void suite_can(void)
     asm_release_before_next_frame();
     asm_slot_pressure();
     asm_late_copy_not_joined();
+    asm_recent_slots();
     asm_slot_pressure_stale();
     asm_slot_pressure_keeps_order();
     asm_new_sample_same_counter();
