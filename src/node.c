@@ -364,7 +364,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         latch(n, s, false);
         /* More than bridge_max in a row: the attitude is not propagated over
          * that long (the next good sample comes after a long gap) */
-        if (n->invalid_run < 0xFFFFu) n->invalid_run++;
+        if (n->invalid_run <= n->cfg.bridge_max) n->invalid_run++;   /* stops at bridge_max + 1 */
         if (n->invalid_run > n->cfg.bridge_max) mark_invalid(n);
         else mark_degraded(n);
         settle_status(n, false);

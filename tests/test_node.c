@@ -1619,6 +1619,21 @@ static void att_rejected_counted(void)
     VT_CHECK(h->att_rejected == 1 && LAST.status == VSR_NODE_INVALID && h->invalid_periods == 1);
     VT_CHECK(same_q(q, LAST.q_nb));
     VT_CHECK(!LAST.integrated && LAST.dt_s == 0.0f);        /* the record says so (node audit) */
+    {   /* FD while the period is still being learned: a refused step's rate is 0 */
+        vsr_node_config cd = vsr_node_config_default(VSR_IMU_DELTA);
+        static vsr_node M;
+        VT_CHECK(vsr_node_init(&M, &cd));
+        sensor sm = sensor_make(VSR_IMU_DELTA, 0, 0);
+        for (int k = 0; k < 4; k++) {
+            vsr_imu_sample x = next_sample(&sm, k < 3 ? w : huge, 1000u);
+            vsr_can_frame fx;
+            vsr_can_encode_fd(&sm.ids, &x, &fx);
+            (void)vsr_node_push_frame(&M, &fx, sm.rx_us += 1000u);
+        }
+        const vsr_node_output *lo = vsr_node_latest(&M);
+        VT_CHECK(vsr_node_get_health(&M)->att_rejected == 1 && vsr_node_get_health(&M)->period_us == 0 &&
+                 lo != NULL && !lo->integrated && lo->rate_b.x == 0.0f && lo->rate_b.y == 0.0f);
+    }
     send(&se, huge, 1000u);
     VT_CHECK(h->att_rejected == 2);
     for (int k = 0; k < 3; k++) (void)next_sample(&se, huge, 1000u);
