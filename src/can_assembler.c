@@ -101,6 +101,7 @@ static void remember(vsr_can_asm *a, const vsr_imu_sample *s, uint8_t mask, uint
     a->recent[i].counter = s->counter;
     a->recent[i].mask = mask;
     a->recent[i].used = 1;
+    a->recent[i].order = a->st.samples_ok;   /* emit() has counted it */
 }
 
 /* A sample leaves: into the queue (dropping the oldest if nobody popped)
@@ -213,19 +214,24 @@ static vsr_can_slot *find_slot(vsr_can_asm *a, uint8_t counter)
     return NULL;
 }
 
-/* The emitted sample with this counter (and, for FD, seq; any seq: pass
- * any_seq) that is still recent. Classic: within timeout_us (below 13
- * periods) only one sample per counter can be, and the 16 slots cover a
- * whole counter cycle: a frame repeated late, after later samples left (a
- * bus that delays a copy by a few periods), is found here instead of
- * opening a slot that the next sample with that counter would then take
- * for its own (node audit 2026-12-14: a late GYRO copy replaced the gyro of
- * the sample 15 later). */
+/* The emitted sample with this counter that is still recent: within
+ * timeout_us. FD: with this seq too. Classic (any_seq: GYRO, ACCEL and MAG
+ * frames carry no seq): only among the last 11 emitted. A frame of a later
+ * sample is at most VSR_CAN_ASM_SLOTS counters ahead of the newest emitted,
+ * and a copy of one of the last 11 is at least 5 ahead (mod 15), so the two
+ * never mix, however fast the frames come (an unpaced replay, a gateway
+ * flushing its buffer); copies of older ones are taken as new, as before.
+ * So a frame repeated a few periods late, after later samples left, is a
+ * duplicate instead of opening a slot that the next sample with its
+ * counter would take for its own (node audit 2026-12-14: a late GYRO copy
+ * replaced the gyro of the sample 15 later). */
+#define RECENT_CLASSIC (VSR_CAN_COUNTER_MOD - VSR_CAN_ASM_SLOTS)
 static int find_recent(const vsr_can_asm *a, uint8_t counter, bool any_seq, uint32_t seq, uint64_t now)
 {
     unsigned i = recent_slot(counter);   /* one look: no scan per frame */
-    if (a->recent[i].used && a->recent[i].counter == counter && (any_seq || a->recent[i].seq == seq) &&
-        age(now, a->recent[i].rx_us) <= a->cfg.timeout_us) return (int)i;
+    if (!a->recent[i].used || a->recent[i].counter != counter || age(now, a->recent[i].rx_us) > a->cfg.timeout_us)
+        return -1;
+    if (any_seq ? a->st.samples_ok - a->recent[i].order < RECENT_CLASSIC : a->recent[i].seq == seq) return (int)i;
     return -1;
 }
 

@@ -1134,8 +1134,10 @@ static void asm_slot_pressure(void)
  * later samples left: a duplicate, never part of the sample 15 later with
  * the same counter. Before the 2026-12-14 node audit only 2 emitted samples
  * were remembered: sample 20's GYRO copy, 7 ms late, opened a slot of its
- * own, and sample 35 (same counter, 8 ms later) took its gyro from it. FD:
- * a copy of any of the last 16 samples is a duplicate too. */
+ * own, and sample 35 (same counter, 8 ms later) took its gyro from it.
+ * Classic data frames match only the last 11 emitted, so a burst whose
+ * counters come round within the timeout loses nothing. FD: a copy of any
+ * of the last 16 samples is a duplicate too (it carries its seq). */
 static void asm_late_copy_not_joined(void)
 {
     vt_rng r = vt_rng_make(77);
@@ -1154,6 +1156,19 @@ static void asm_late_copy_not_joined(void)
     }
     const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
     VT_CHECK(bad == 0 && got == 40 && st->duplicates == 1 && st->incomplete_samples == 0 && balanced(st));
+
+    /* The same 40 in a burst (100 us of host time for them all, as an
+     * unpaced replay or a gateway flushing its buffer delivers them), every
+     * sample's ACCEL before its TIME: a counter comes round within the
+     * timeout, and no frame is taken for a copy of the sample 15 earlier */
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    static const int order[3] = { 2, 0, 1 };
+    got = 0; bad = 0;
+    for (int k = 0; k < 40; k++) {
+        for (int i = 0; i < 3; i++) (void)vsr_can_asm_push(&A, &f[k][order[i]], 2000000u + (uint64_t)(3 * k + i));
+        while (vsr_can_asm_pop(&A, &o)) { if (got >= 40 || !same_rate_sample(&o, &s[got])) bad++; got++; }
+    }
+    VT_CHECK(bad == 0 && got == 40 && st->duplicates == 0 && st->incomplete_samples == 0 && balanced(st));
 
     vsr_can_asm_config cfg = vsr_can_asm_config_default(VSR_IMU_DELTA);
     VT_CHECK(vsr_can_asm_init(&A, &cfg));

@@ -696,7 +696,7 @@ static void late_copies_after_stall(void)
         const vsr_node_health *h = vsr_node_get_health(&N);
         VT_CHECK(h->stale_events == 1 && vsr_node_get_status(&N) == VSR_NODE_INVALID);
         /* The 40 samples of the stall arrive at once, then copies of 40..44
-         * (older than the 16 samples the assembler remembers: they reach the
+         * (older than the samples the assembler remembers: they reach the
          * node, which drops them as time_backwards). */
         for (int k = 0; k < 40; k++) { sent[ns] = next_sample(&se, w, P); deliver(&se, &sent[ns++], 20u, true); }
         for (int k = 40 - 30; k <= 44 - 30; k++) deliver(&se, &sent[30 + k], 20u, false);

@@ -231,9 +231,9 @@ const char *vsr_can_result_name(vsr_can_result r);
 #define VSR_CAN_ASM_SLOTS  4u   /* partial classic samples kept at once */
 #define VSR_CAN_ASM_QUEUE  4u   /* completed samples waiting for vsr_can_asm_pop */
 #define VSR_CAN_ASM_RECENT 16u  /* emitted samples remembered (one per counter mod 16) to spot
-                                   duplicates / late MAG: a whole classic counter cycle (15),
-                                   so a late copy of any frame within timeout_us of its
-                                   sample is recognised */
+                                   duplicates / late MAG within timeout_us: FD copies by seq;
+                                   classic GYRO/ACCEL/MAG copies (no seq) among the last 11,
+                                   which no later sample's counter can match */
 
 typedef struct {
     vsr_imu_kind kind;       /* which encoding this node listens to: VSR_IMU_RATE
@@ -311,7 +311,7 @@ typedef struct {
     vsr_imu_sample queue[VSR_CAN_ASM_QUEUE];
     uint64_t queue_rx_us[VSR_CAN_ASM_QUEUE];   /* ... and the rx time that completed each */
     uint8_t  q_head, q_count;
-    struct { uint64_t rx_us; uint32_t seq; uint8_t counter, mask, used; } recent[VSR_CAN_ASM_RECENT];
+    struct { uint64_t rx_us; uint32_t seq, order; uint8_t counter, mask, used; } recent[VSR_CAN_ASM_RECENT];
     uint8_t  ref_counter;    /* counter of the last emitted sample (or the key origin) */
     bool     have_ref;
     bool     have_emitted;
