@@ -1169,6 +1169,14 @@ static void asm_late_copy_not_joined(void)
         while (vsr_can_asm_pop(&A, &o)) { if (got >= 40 || !same_rate_sample(&o, &s[got])) bad++; got++; }
     }
     VT_CHECK(bad == 0 && got == 40 && st->duplicates == 0 && st->incomplete_samples == 0 && balanced(st));
+    /* the boundary: three samples lost, so sample 15 is 4 counters ahead and
+     * shares its counter with sample 0, 12 back: its ACCEL is no copy */
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    int n = 0;
+    for (int k = 0; k < 12; k++) { push_range(f[k], 0, 3, 3000000u + (uint64_t)k); n += pop_seqs(NULL, 0); }
+    for (int i = 0; i < 3; i++) (void)vsr_can_asm_push(&A, &f[15][order[i]], 3000100u + (uint64_t)i);
+    n += pop_seqs(NULL, 0);
+    VT_CHECK(n == 13 && st->duplicates == 0 && st->incomplete_samples == 0 && balanced(st));
 
     vsr_can_asm_config cfg = vsr_can_asm_config_default(VSR_IMU_DELTA);
     VT_CHECK(vsr_can_asm_init(&A, &cfg));
