@@ -7,7 +7,8 @@
  *
  * Time comes from the sensor's timestamps, never from arrival times: the
  * integrator advances by the elapsed sensor time (the classic u32 us clock
- * unwrapped to u64, so the 71.6-minute wrap is invisible). Duplicates are
+ * unwrapped to u64, so the 71.6-minute wrap is invisible; a silence longer
+ * than 2^31 us, 35.8 min, unwraps backwards: u32 time cannot tell). Duplicates are
  * dropped, time going backwards is rejected, gaps of up to bridge_max samples
  * are bridged (DEGRADED), longer gaps, resynchronisation and stale input make
  * the attitude INVALID until healthy_n healthy samples have passed. Every
@@ -81,7 +82,9 @@ typedef struct {
     uint64_t rx_time_us;      /* host time of the frame that completed the sample
                                  (also when the assembler held it behind an older
                                  incomplete one and a later frame or poll released it) */
-    float    dt_s;            /* sensor time integrated for this sample, s (0: none) */
+    float    dt_s;            /* sensor time integrated for this sample, s (0: none; FD
+                                 after a long gap: the whole gap, though only the
+                                 sample's own dtheta is applied) */
     uint16_t bridged;         /* missing samples bridged just before this one */
     bool     integrated;      /* false: the sample was not used for the attitude
                                  (first sample, sensor-invalid, classic after a long gap,
@@ -89,7 +92,8 @@ typedef struct {
     vsr_imu_sample sample;    /* the decoded sample (wire time_us/seq, raw flags) */
     bool     has_mag;         /* mag_b holds the newest magnetometer reading (of a sample
                                  in time order: dropped repeats and late copies do not
-                                 replace it) */
+                                 replace it). An invalid reading inside a sample keeps the
+                                 previous one; a late MAG frame marked invalid clears it */
     vsr_vec3 mag_b;           /* uT; from this sample or a MAG frame that came late */
     uint32_t mag_seq;         /* wire seq of the sample the reading was latched with */
 } vsr_node_output;
@@ -181,8 +185,10 @@ typedef struct {
 
 /* Initialises n (cfg NULL: classic defaults). Returns false, and uses every
  * default of cfg->can.kind (classic when that is invalid too), when cfg is
- * invalid: its node part or its assembler part (can: identifiers, timeout,
- * max_hold). */
+ * invalid: method or recon out of range, q0_nb zero or non-finite,
+ * healthy_n or resync_n 0, bridge_max above 255, a nonzero max_gap_us below
+ * period_us, or an invalid assembler part (can: kind, identifiers,
+ * timeout_us 0, max_hold of VSR_CAN_ASM_SLOTS or more). */
 bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg);
 /* Feeds one received frame (rx_time_us: host monotonic us). Returns the
  * number of new output records (usually 0 or 1; more when held samples are
