@@ -509,22 +509,33 @@ static void check_two_vectors(vsr_vec3 f, vsr_vec3 t)
 
 /* ---- interp.h ----------------------------------------------------------- */
 
+static double dq_dot(dq p, dq q) { return p.w * q.w + p.x * q.x + p.y * q.y + p.z * q.z; }
+
 static void check_slerp(vsr_quat a, vsr_quat b, float t)
 {
+    /* For t in [0, 1] and finite non-zero a, b: both normalised in double,
+     * b facing a (the shorter arc), and their dot product, for the slerp and
+     * nlerp checks. */
+    bool pair = t >= 0.0f && t <= 1.0f && q_finite(a) && q_finite(b) && !q_zero(a) && !q_zero(b);
+    dq ad = { 0, 0, 0, 0 }, bd = ad;
+    double dot = 0.0;
+    if (pair) {
+        ad = dq_scale(dq_of(a), 1.0 / dq_norm_safe(dq_of(a)));
+        bd = dq_scale(dq_of(b), 1.0 / dq_norm_safe(dq_of(b)));
+        dot = dq_dot(ad, bd);
+        if (dot < 0.0) { bd = dq_scale(bd, -1.0); dot = -dot; }
+    }
     vsr_quat r = vsr_quat_slerp(a, b, t);
     if (!q_finite(a) || !q_finite(b) || !isfinite(t)) {
         CHECK(q_is_identity(r), "slerp non-finite = " QF ", documented identity", QA(r));
     } else {
         CHECK(q_finite(r) && q_unit_err(r) <= 4.0 * EPS, "slerp" QF QF " %a = " QF ", documented unit", QA(a), QA(b), (double)t, QA(r));
-        if (t >= 0.0f && t <= 1.0f && !q_zero(a) && !q_zero(b)) {
+        if (pair) {
             /* Constant rate along the shorter arc: at 4-D angle t th from a. */
-            dq ad = dq_scale(dq_of(a), 1.0 / dq_norm_safe(dq_of(a))), bd = dq_scale(dq_of(b), 1.0 / dq_norm_safe(dq_of(b)));
-            double dot = ad.w * bd.w + ad.x * bd.x + ad.y * bd.y + ad.z * bd.z;
-            if (dot < 0.0) { bd = dq_scale(bd, -1.0); dot = -dot; }
             double th = acos(fmin(dot, 1.0));
             dq rd = dq_of(r);
-            double ra = acos(fmax(-1.0, fmin(1.0, ad.w * rd.w + ad.x * rd.x + ad.y * rd.y + ad.z * rd.z)));
-            double rb = acos(fmax(-1.0, fmin(1.0, bd.w * rd.w + bd.x * rd.x + bd.y * rd.y + bd.z * rd.z)));
+            double ra = acos(fmax(-1.0, fmin(1.0, dq_dot(ad, rd))));
+            double rb = acos(fmax(-1.0, fmin(1.0, dq_dot(bd, rd))));
             /* a.b = 0 to rounding: either arc is the shorter one. */
             if (dot < 1e-6 && fabs(rb - (1.0 - t) * th) > fabs(PI - rb - (1.0 - t) * th)) rb = PI - rb;
             /* acos near 1 loses half the digits: compare with a sqrt(eps) margin. */
@@ -535,18 +546,12 @@ static void check_slerp(vsr_quat a, vsr_quat b, float t)
     }
     vsr_quat n = vsr_quat_nlerp(a, b, t);
     CHECK(q_finite(n) && q_unit_err(n) <= 4.0 * EPS, "nlerp" QF QF " %a = " QF ", documented unit", QA(a), QA(b), (double)t, QA(n));
-    if (t >= 0.0f && t <= 1.0f && q_finite(a) && q_finite(b) && !q_zero(a) && !q_zero(b) && q_finite(n)) {
+    if (pair && q_finite(n) && dot > 1e-6) {
         /* the shorter arc at any scale (F14): on the half of the 4-sphere
          * that holds a and the b facing it (a.b decided in double) */
-        dq ad = dq_scale(dq_of(a), 1.0 / dq_norm_safe(dq_of(a))), bd = dq_scale(dq_of(b), 1.0 / dq_norm_safe(dq_of(b)));
-        double dot = ad.w * bd.w + ad.x * bd.x + ad.y * bd.y + ad.z * bd.z;
-        if (fabs(dot) > 1e-6) {
-            if (dot < 0.0) bd = dq_scale(bd, -1.0);
-            dq nd = dq_of(n);
-            CHECK(nd.w * ad.w + nd.x * ad.x + nd.y * ad.y + nd.z * ad.z >= -8.0 * EPS &&
-                  nd.w * bd.w + nd.x * bd.x + nd.y * bd.y + nd.z * bd.z >= -8.0 * EPS,
-                  "nlerp" QF QF " %a = " QF ": not on the shorter arc", QA(a), QA(b), (double)t, QA(n));
-        }
+        dq nd = dq_of(n);
+        CHECK(dq_dot(nd, ad) >= -8.0 * EPS && dq_dot(nd, bd) >= -8.0 * EPS,
+              "nlerp" QF QF " %a = " QF ": not on the shorter arc", QA(a), QA(b), (double)t, QA(n));
     }
 }
 

@@ -72,8 +72,8 @@ bool vsr_node_init(vsr_node *n, const vsr_node_config *cfg)
     vsr_node_config c = vsr_node_config_default(kind);
     bool ok = cfg == NULL || (config_ok(cfg) && vsr_can_asm_init(&n->can, &cfg->can));
     if (cfg != NULL && ok) { c = *cfg; c.q0_nb = vsr_quat_normalize(cfg->q0_nb); }
+    else (void)vsr_can_asm_init(&n->can, &c.can);   /* the defaults: valid */
     n->cfg = c;
-    (void)vsr_can_asm_init(&n->can, &c.can);   /* valid by now */
     att_restart(n, c.q0_nb);
     n->q_good = c.q0_nb;
     n->h.period_us = c.period_us;
@@ -309,7 +309,17 @@ static void live(vsr_node *n, uint64_t rx)
     n->stale = false;
 }
 
-/* Makes s (received at host time rx) the current sample of the timeline. */
+/* What a sample in time order (taken, or counted invalid) brings besides its
+ * rate: the magnetometer reading, and the clip count when it is taken.
+ * Dropped samples (repeats, late copies) bring neither. */
+static void latch(vsr_node *n, const vsr_imu_sample *s, bool taken)
+{
+    if (s->has_mag && (s->valid & VSR_IMU_VALID_MAG)) { n->has_mag = true; n->mag_b = s->mag_b; n->mag_seq = s->seq; }
+    if (taken && (s->clip & VSR_IMU_CLIP_GYRO)) n->h.samples_clipped++;
+}
+
+/* Makes s (received at host time rx) the current sample of the timeline,
+ * taken: its magnetometer reading and clip bits with it. */
 static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t rx)
 {
     live(n, rx);
@@ -322,15 +332,7 @@ static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t
     n->cand = false;
     n->invalid_run = 0;
     set_front(n, s);
-}
-
-/* What a sample in time order (taken, or counted invalid) brings besides its
- * rate: the magnetometer reading, and the clip count when it is taken.
- * Dropped samples (repeats, late copies) bring neither. */
-static void latch(vsr_node *n, const vsr_imu_sample *s, bool taken)
-{
-    if (s->has_mag && (s->valid & VSR_IMU_VALID_MAG)) { n->has_mag = true; n->mag_b = s->mag_b; n->mag_seq = s->seq; }
-    if (taken && (s->clip & VSR_IMU_CLIP_GYRO)) n->h.samples_clipped++;
+    latch(n, s, true);
 }
 
 /* rx: when the node takes s (the push or poll that released it: liveness);
@@ -375,7 +377,6 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         if (ahead) books_take(n, q);
         else n->seq_top = q;   /* seq inconsistent with the invalid ones before */
         advance(n, s, classic, rx);
-        latch(n, s, true);
         n->h.samples_ok++;
         n->rate_last = classic ? s->gyro_b : zero;
         settle_status(n, false);
@@ -418,7 +419,6 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         if (ahead) books_take(n, q);
         else n->seq_top = q;   /* old seqs: the books restart here (have_top: a seq not ahead was counted) */
         advance(n, s, classic, rx);
-        latch(n, s, true);
         att_restart(n, n->q_good);
         mark_invalid(n);
         n->rate_last = classic ? s->gyro_b : zero;
@@ -457,7 +457,6 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     }
     if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;
     advance(n, s, classic, rx);
-    latch(n, s, true);
 
     float dt_s = interval_s(n, d);
     uint16_t nb = (uint16_t)(bridged ? miss : 0u);

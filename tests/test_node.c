@@ -109,6 +109,14 @@ static void push_frames(sensor *se, const vsr_imu_sample *s)
     drain_out();
 }
 
+/* s under the sensor's next frame counter: a copy of it that the
+ * assembler's duplicate check cannot match, so the node judges it. */
+static void recount(sensor *se, vsr_imu_sample *s)
+{
+    s->counter = se->counter;
+    se->counter = vsr_can_counter_next(se->kind, se->counter);
+}
+
 /* Sends one sample; returns it. */
 static vsr_imu_sample send(sensor *se, vsr_vec3 w_b, uint32_t dt_us)
 {
@@ -320,8 +328,7 @@ static void duplicates_and_backwards(void)
     vsr_imu_sample s = next_sample(&se, w, 1000u);
     push_frames(&se, &s);
     vsr_quat q1 = LAST.q_nb;
-    s.counter = vsr_can_counter_next(VSR_IMU_RATE, s.counter);
-    se.counter = vsr_can_counter_next(VSR_IMU_RATE, se.counter);
+    recount(&se, &s);
     push_frames(&se, &s);
     VT_CHECK(h->dup_samples == 1 && NREC == n0 + 1);
     /* A sample 5 ms older, new seq: time going backwards, rejected. */
@@ -779,8 +786,7 @@ static void invalid_repeated_and_reordered(void)
         vsr_imu_sample a[3];
         for (int k = 0; k < 3; k++) { a[k] = next_sample(&se, w, 1000u); a[k].flags = VSR_IMU_F_FAULT; push_frames(&se, &a[k]); }
         vsr_imu_sample a0 = a[0];                            /* under the next counter: past the assembler */
-        a0.counter = se.counter;
-        se.counter = vsr_can_counter_next(kd, se.counter);
+        recount(&se, &a0);
         push_frames(&se, &a0);
         VT_CHECK(h->samples_invalid == 3 && h->time_backwards == 1 && h->can.duplicates == 0);
         send(&se, w, 1000u);
@@ -789,8 +795,7 @@ static void invalid_repeated_and_reordered(void)
         vsr_imu_sample b = next_sample(&se, w, 1000u);
         b.valid = VSR_IMU_VALID_ACCEL;
         push_frames(&se, &b);
-        b.counter = vsr_can_counter_next(kd, b.counter);
-        se.counter = vsr_can_counter_next(kd, se.counter);
+        recount(&se, &b);
         push_frames(&se, &b);
         VT_CHECK(h->samples_invalid == 4 && h->dup_samples == 1);
         /* An invalid sample overtakes a good one: the good one, older than a
@@ -852,8 +857,7 @@ static void replay_flood_goes_stale(void)
         uint64_t rx_used = LAST.rx_time_us;
         vsr_node_status at40 = VSR_NODE_VALID, at60 = VSR_NODE_VALID;
         for (int k = 1; k <= 200; k++) {
-            last.counter = se.counter;
-            se.counter = vsr_can_counter_next(kd, se.counter);
+            recount(&se, &last);
             push_frames(&se, &last);
             uint64_t quiet = se.rx_us - rx_used;
             if (quiet > 38000u && quiet < 42000u) at40 = vsr_node_get_status(&N);
@@ -1520,8 +1524,7 @@ static void mag_latched(void)
      * backwards): it does not replace the newest reading (node audit) */
     vsr_imu_sample old = s;
     old.mag_b = v3(-50.0f, 0.0f, 0.0f);
-    old.counter = se.counter;
-    se.counter = vsr_can_counter_next(se.kind, se.counter);
+    recount(&se, &old);
     push_mag_first(&se, &old);
     send(&se, w, 1000u);
     VT_CHECK(LAST.has_mag && LAST.mag_seq == s.seq && vsr_node_get_health(&N)->time_backwards == 1);
@@ -1652,8 +1655,7 @@ static void clipped_degrades(void)
     vsr_imu_sample c = send(&se, v3(40.0f, 0.0f, 0.0f), 1000u);
     VT_CHECK(LAST.status == VSR_NODE_DEGRADED && vsr_node_get_health(&N)->samples_clipped == 1);
     send(&se, w, 1000u);
-    c.counter = se.counter;                                  /* a late copy (new frame counter), dropped */
-    se.counter = vsr_can_counter_next(se.kind, se.counter);
+    recount(&se, &c);                                        /* a late copy (new frame counter), dropped */
     push_frames(&se, &c);
     VT_CHECK(vsr_node_get_health(&N)->time_backwards == 1 && vsr_node_get_health(&N)->samples_clipped == 1);
     int bad = 0;
@@ -1853,8 +1855,7 @@ static void node_coverage_corners(void)
     vsr_imu_sample bad = next_sample(&se, w, 1000u), good = bad;
     bad.time_us -= 5000u;
     push_frames(&se, &bad);
-    good.counter = se.counter;
-    se.counter = vsr_can_counter_next(VSR_IMU_RATE, se.counter);
+    recount(&se, &good);
     push_frames(&se, &good);
     VT_CHECK(h->time_backwards == 1 && h->samples_ok == 4 && h->samples_lost == 0);
     for (int k = 0; k < 5; k++) send(&se, w, 1000u);        /* 2 + 5 clean intervals of LEARN_N = 8 */
