@@ -16,7 +16,7 @@ COV_FLAGS     := -fprofile-instr-generate -fcoverage-mapping
 
 .PHONY: cov-deps test-coverage
 cov-deps:
-	@$(APT) clang-14 llvm-14
+	@$(APT) clang-14 llvm-14 libclang-rt-14-dev
 
 $(COV)/%.o: src/%.c $(LIB_HDRS) | cov-deps
 	@mkdir -p $(@D)
