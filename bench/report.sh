@@ -386,9 +386,10 @@ TXT
     print "  The first four inputs have their largest component in w, x, y and z in turn, so the 8 calls"
     print "  take every branch of Shepperd'"'"'s pivot. **worst call**: the slowest of the 8 (the integrator: the"
     print "  slowest of its 128 samples, each modelled alone); a target is met only when the mean and every"
-    print "  call are within it. The integrator'"'"'s verdict gives both: CONING2 does its work on every second"
-    print "  sample, and renormalises once every 64 updates (128 samples, once in the trace; CONING3'"'"'s one"
-    print "  in 192 samples falls outside it, so its mean leaves that cost out)."
+    print "  call are within it. The integrator'"'"'s verdict gives both: CONING2 computes an update on every"
+    print "  second sample and adds it on the next, and renormalises once every 64 updates, measured on one"
+    print "  add and applied on the next (128 samples: once in the trace; CONING3'"'"'s one in 192 samples falls"
+    print "  outside it, so its mean leaves that cost out)."
   }
   function tgt(r, imax, cmax, text, emax,   ins, cyc, mean_ok, all_ok, ok, worst, note) {
     ins = m4_ins(r); cyc = m4_cyc(r); mean_ok = 1

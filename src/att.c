@@ -62,6 +62,11 @@ static inline vsr_vec3 vsum(vsr_vec3 a, vsr_vec3 b, vsr_vec3 *err)
     return s;
 }
 
+/* CONING2's measured renormalisation c (see commit_due): |c| < C_VALID is
+ * valid (|q|^2 - 1 within 1 %), C_STALE marks it stale. */
+#define C_VALID 5e-3f
+#define C_STALE 1.0f
+
 /* Scale q_hi + q_lo to unit norm by adding c q (c = 1/|q| - 1): a scaling
  * cannot rotate, and the add keeps the direction to double-float precision.
  * Folds q_lo into q_hi first so that |q_lo| <= ulp(q_hi)/2 again. Far from
@@ -85,6 +90,7 @@ VSR_NOINLINE static void renormalize(vsr_att *s)   /* out of line: see types.h *
         acc_quat(s, vsr_quat_scale(h, 1.0f / VSR_SQRTF(1.0f + d) - 1.0f));
     }
     s->since_renorm = 0;
+    s->renorm_c = C_STALE;
 }
 
 /* An update above 0.05 rad: the rounding of e = Q(phi) - 1, times |e|, would
@@ -329,6 +335,7 @@ void vsr_att_init_recon(vsr_att *s, vsr_quat q0, vsr_att_method method, vsr_att_
     s->recon = (uint8_t)(recon == VSR_ATT_RECON_TRAPEZOID ? recon : VSR_ATT_RECON_CUBIC);
     s->q0_ok = vsr_quat_is_finite(q0) && vsr_quat_norm(q0) > 0.0f;
     s->q_hi = s->q0_ok ? vsr_quat_normalize(q0) : vsr_quat_identity();
+    s->renorm_c = C_STALE;
     s->input = INPUT_NONE;
 }
 
@@ -490,39 +497,154 @@ static bool take_dtheta(vsr_att *s, vsr_vec3 dtheta)
     return true;
 }
 
-/* Any method, any previous input: checks, then the common path. */
-static void add_dtheta_any(vsr_att *s, vsr_vec3 dtheta)
+/* Any method, any previous input: checks, then the common path. Out of
+ * line and given three floats, so that vsr_att_add_dtheta's hot path needs
+ * no stack copy of the sample. */
+VSR_NOINLINE static void add_dtheta_any(vsr_att *s, float x, float y, float z)
 {
+    vsr_vec3 dtheta = v3(x, y, z);
     if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+}
+
+/* --- CONING2's split update (vsr_att_add_dtheta's hot path) ---------------
+ * The second sample of a pair computes the update d_due = q_hi (x) e,
+ * e = Q(phi) - 1, and the next sample adds it to q_hi + q_lo, so that
+ * neither sample does the whole update; vsr_att_get adds it meanwhile.
+ * due: 0 none, DUE_ADD pending, DUE_BIG pending and above 0.05 rad (F7:
+ * renormalised at once, as after_commit does). The periodic renormalisation
+ * is split too: the commit that brings since_renorm to
+ * VSR_ATT_RENORM_EVERY - 1 measures c = 1/|q| - 1 (renorm_c), the next one
+ * applies it (commit_due_slow). renorm_c is C_STALE otherwise: from init,
+ * and after every renormalisation. Any other commit after the measurement
+ * brings since_renorm to VSR_ATT_RENORM_EVERY and renormalises; one that
+ * brings it to VSR_ATT_RENORM_EVERY - 1 instead leaves no measurement, and
+ * the next commit_due finds it stale (as it finds a c of a |q| not within
+ * 1 % of 1, not seen): renormalize does the job then. */
+enum { DUE_ADD = 1, DUE_BIG = 2 };
+#define BIG_PHI2 (0.05f * 0.05f)   /* |phi|^2 of a step above 0.05 rad */
+
+/* *hi + *lo += d by Fast2Sum: the rounding error of hi + d is exact when
+ * |hi| >= |d| (Dekker), the usual case: |d| is about |phi| / 2 and hi a
+ * component of a unit quaternion. Otherwise (a component within |d| of
+ * zero) it is within 2^-24 |d|, the size of d's own rounding. */
+static inline void acc_fast(float *hi, float *lo, float d)
+{
+    float s = *hi + d;
+    *lo += d - (s - *hi);
+    *hi = s;
+}
+
+/* The same with q_lo folded into d already: *lo becomes the error alone. */
+static inline void set_fast(float *hi, float *lo, float d)
+{
+    float s = *hi + d;
+    *lo = d - (s - *hi);
+    *hi = s;
+}
+
+/* commit_due's other cases. The renormalisation measured one commit
+ * earlier rides on the add: (1 + c)(q + d) = q + d + c (q + d), with q_lo
+ * folded into the sum (|q_lo| <= ulp(q_hi) / 2 again). A big step, a
+ * measurement another update has made stale, or a |q| not within 1 % of 1
+ * (not seen) is added as commit does and left to renormalize. */
+VSR_NOINLINE static void commit_due_slow(vsr_att *s)
+{
+    vsr_quat h = s->q_hi, l = s->q_lo, d = s->d_due;
+    float c = s->renorm_c;
+    bool carry = s->due == DUE_ADD && fabsf(c) < C_VALID;   /* NaN fails */
+    s->due = 0;
+    if (!carry) {
+        acc_quat(s, d);
+        renormalize(s);
+        return;
+    }
+    set_fast(&s->q_hi.w, &s->q_lo.w, d.w + (c * (h.w + d.w) + l.w));
+    set_fast(&s->q_hi.x, &s->q_lo.x, d.x + (c * (h.x + d.x) + l.x));
+    set_fast(&s->q_hi.y, &s->q_lo.y, d.y + (c * (h.y + d.y) + l.y));
+    set_fast(&s->q_hi.z, &s->q_lo.z, d.z + (c * (h.z + d.z) + l.z));
+    s->since_renorm = 0;
+    s->renorm_c = C_STALE;
+}
+
+/* Commit d_due, counting the update towards the periodic renormalisation.
+ * Out of line: the hot path's tail call. */
+VSR_NOINLINE static void commit_due(vsr_att *s)
+{
+    unsigned n = ++s->since_renorm;
+    if (s->due != DUE_ADD || n >= VSR_ATT_RENORM_EVERY) { commit_due_slow(s); return; }
+    s->due = 0;
+    acc_fast(&s->q_hi.w, &s->q_lo.w, s->d_due.w);
+    acc_fast(&s->q_hi.x, &s->q_lo.x, s->d_due.x);
+    acc_fast(&s->q_hi.y, &s->q_lo.y, s->d_due.y);
+    acc_fast(&s->q_hi.z, &s->q_lo.z, s->d_due.z);
+    if (n == VSR_ATT_RENORM_EVERY - 1) {
+        /* c = 1/|q| - 1 of the q just committed, as in renormalize (|q|^2 - 1
+         * = x, series to x^2); the next commit applies it */
+        vsr_quat h = s->q_hi, l = s->q_lo;
+        float hh = (h.w * h.w + h.x * h.x) + (h.y * h.y + h.z * h.z);
+        float hl = (h.w * l.w + h.x * l.x) + (h.y * l.y + h.z * l.z);
+        float x = (hh - 1.0f) + (hl + hl);
+        s->renorm_c = x * (-0.5f + 0.375f * x);
+    }
+}
+
+/* Every entry point but the CONING2 hot path commits a due update first
+ * (add_dtheta_any never finds one: only that path makes them, and it is
+ * taken for every CONING2 delta-angle sample after the first). */
+static inline void settle(vsr_att *s)
+{
+    if (s->due) commit_due(s);
+}
+
+/* The second sample's update for an increment phi of 0.05 rad or more (a
+ * big step, told here by |phi| rather than by e.w): out of line, so that
+ * the hot path makes no call (and takes the series without a second range
+ * check). */
+VSR_NOINLINE static void coning2_due_big(vsr_att *s, float px, float py, float pz)
+{
+    s->d_due = vsr_quat_mul(s->q_hi, vsr_rotvec_expm1(v3(px, py, pz)));
+    s->due = DUE_BIG;
+}
+
+/* The hot path (CAN FD delta-angles): what take_dtheta and feed do for
+ * CONING2 after delta-angle samples, the update split over two samples
+ * (above). The sample as three floats: gcc copies a by-value vsr_vec3 to
+ * the stack first. */
+VSR_NOINLINE static void coning2_dtheta(vsr_att *s, float ax, float ay, float az)
+{
+    float n2 = ax * ax + ay * ay + az * az;
+    if (!(n2 <= MAX_STEP2)) { s->rejected++; return; }
+    s->accepted++;
+    if (s->n_dth == 0) {
+        s->dth[0].x = ax; s->dth[0].y = ay; s->dth[0].z = az; s->dth_dur[0] = 0.0f; s->n_dth = 1;
+        s->phi_pend.x = ax; s->phi_pend.y = ay; s->phi_pend.z = az; s->pend = 1;
+        if (s->due) commit_due(s);
+        return;
+    }
+    s->n_dth = 0; s->pend = 0;
+    vsr_vec3 phi = coning2(s->dth[0], v3(ax, ay, az), 2.0f / 3.0f);
+    float p2 = phi.x * phi.x + phi.y * phi.y + phi.z * phi.z;   /* as vsr_rotvec_expm1 */
+    if (!(p2 < BIG_PHI2)) { coning2_due_big(s, phi.x, phi.y, phi.z); return; }
+    s->d_due = vsr_quat_mul(s->q_hi, vsr_rotvec_expm1_small(phi, p2));
+    s->due = DUE_ADD;
 }
 
 void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta)
 {
-    if (s->method != VSR_ATT_CONING2 || s->input != INPUT_DTHETA) { add_dtheta_any(s, dtheta); return; }
-    /* The hot path (CAN FD delta-angles), kept straight and call-free: what
-     * take_dtheta and feed do for CONING2 after delta-angle samples. */
-    if (!(vsr_vec3_dot(dtheta, dtheta) <= MAX_STEP2)) { s->rejected++; return; }
-    s->accepted++;
-    if (s->n_dth == 0) {
-        s->dth[0] = dtheta; s->dth_dur[0] = 0.0f; s->n_dth = 1;
-        s->phi_pend = dtheta; s->pend = 1;
-        return;
-    }
-    s->n_dth = 0; s->pend = 0;
-    vsr_quat e = vsr_rotvec_expm1(coning2(s->dth[0], dtheta, 2.0f / 3.0f));
-    if (big_step(e)) s->since_renorm = VSR_ATT_RENORM_EVERY;   /* told before the update: no live flag */
-    acc_quat(s, vsr_quat_mul(s->q_hi, e));
-    if (++s->since_renorm >= VSR_ATT_RENORM_EVERY) renormalize(s);
+    if (s->method == VSR_ATT_CONING2 && s->input == INPUT_DTHETA) coning2_dtheta(s, dtheta.x, dtheta.y, dtheta.z);
+    else add_dtheta_any(s, dtheta.x, dtheta.y, dtheta.z);
 }
 
 void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt)
 {
+    settle(s);
     if (!(dt > 0.0f && dt <= FLT_MAX)) { s->rejected++; return; }
     if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), dt);
 }
 
 void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
 {
+    settle(s);
     vsr_vec3 own = vsr_vec3_scale(omega_b, dt);   /* |omega| dt without under/overflow of |omega|^2 */
     if (!(dt > 0.0f && dt <= FLT_MAX) || !(vsr_vec3_dot(own, own) <= MAX_STEP2)) { s->rejected++; return; }
     s->input = INPUT_RATE;
@@ -575,6 +697,10 @@ void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
 vsr_quat vsr_att_get(const vsr_att *s)
 {
     vsr_quat q = vsr_quat_add(s->q_hi, s->q_lo);
+    if (s->due) {                      /* CONING2's split update (never pend as well) */
+        q = vsr_quat_add(q, s->d_due);
+        return s->due == DUE_BIG ? vsr_quat_normalize(q) : q;
+    }
     if (!s->pend) return q;
     vsr_quat e = vsr_rotvec_expm1(s->phi_pend);
     q = vsr_quat_add(q, vsr_quat_mul(q, e));

@@ -5,6 +5,7 @@
 #include "versor/att.h"
 
 extern inline vsr_quat vsr_rotvec_expm1(vsr_vec3 phi);
+extern inline vsr_quat vsr_rotvec_expm1_small(vsr_vec3 phi, float n2);
 
 /* |phi| >= 0.3 rad: closed form. cos(n/2) - 1 is written -2 sin^2(n/4) so that
  * it keeps its relative precision (1 - cosf loses it all below ~1e-3 rad). */

@@ -1172,8 +1172,103 @@ static void test_att_coverage_corners(void)
     VT_CHECK(vsr_att_rejected(&a) == 4u && vsr_att_accepted(&a) == 3u);
 }
 
+/* CONING2's split delta-angle update (src/att.c, "CONING2's split
+ * update"), white box: the renormalisation measured on one commit and
+ * applied on the next brings a q made non-unit by hand back to unit without
+ * turning it (against a twin left unit); a |q| too far from unit for the
+ * measured c, a measurement another entry point has made stale, and a step
+ * above 0.05 rad take renormalize instead, also unit. */
+static vsr_vec3 cone_like(int n)   /* a turning 1e-3 rad increment */
+{
+    double a = 0.37 * n;
+    return vsr_vec3_make((float)(1e-3 * cos(a)), (float)(1e-3 * sin(a)), 4e-4f);
+}
+
+static double twin_angle(const vsr_att *a, const vsr_att *b)
+{
+    return rq_angle_between(rq_of(vsr_att_get(a)), rq_of(vsr_att_get(b)));
+}
+
+static void test_coning2_split(void)
+{
+    vsr_quat q0 = vsr_quat_normalize(vsr_quat_make(0.3f, -0.5f, 0.7f, 0.2f));
+    static const float scale[3] = { 1.001f, 1.1f, 1.0f };
+    for (int c = 0; c < 3; c++) {
+        vsr_att s, t;
+        vsr_att_init(&s, q0, VSR_ATT_CONING2);
+        vsr_att_init(&t, q0, VSR_ATT_CONING2);
+        int n = 0;
+        for (; n < 11; n++) { vsr_att_add_dtheta(&s, cone_like(n)); vsr_att_add_dtheta(&t, cone_like(n)); }
+        VT_CHECK(s.due == 0);                                /* nothing pending made from the old q */
+        s.q_hi = vsr_quat_scale(s.q_hi, scale[c]);          /* c = 0: the carried c; 1: too far for it */
+        bool measured = false, stale = false;
+        for (; n < 400; n++) {
+            if (c == 2 && s.n_dth == 1 && s.due == 0 && s.since_renorm == VSR_ATT_RENORM_EVERY - 2) {
+                /* the 63rd commit through another entry point: no measurement */
+                vsr_att_add_dtheta_dt(&s, cone_like(n), 1e-3f);
+                vsr_att_add_dtheta_dt(&t, cone_like(n), 1e-3f);
+                stale = s.since_renorm == VSR_ATT_RENORM_EVERY - 1 && !(fabsf(s.renorm_c) < 0.5f);
+                continue;
+            }
+            vsr_att_add_dtheta(&s, cone_like(n));
+            vsr_att_add_dtheta(&t, cone_like(n));
+            if (s.since_renorm == VSR_ATT_RENORM_EVERY - 1 && fabsf(s.renorm_c) < 0.5f) measured = true;
+        }
+        double dev = norm_dev(vsr_att_get(&s)), ang = twin_angle(&s, &t);
+        VT_LE(dev, 2e-7);
+        VT_LE(norm_dev(vsr_att_get(&t)), 2e-7);
+        VT_LE(ang, 3e-7);
+        VT_CHECK(c == 2 ? stale : measured);
+        if (c == 0) { vt_measure("coning2_carried_renorm_norm_dev", dev, ""); vt_measure("coning2_carried_renorm_turn", ang, "rad"); }
+    }
+    /* The carried renormalisation is (1 + c)(q + d), c = 1/|q| - 1 measured
+     * from q_hi + q_lo one commit earlier, and it is what that commit does
+     * (not renormalize): q_hi scaled by 1.002 and 1e-5 q_hi added to q_lo
+     * by hand before the measuring commit (|q|^2 - 1 = 4e-3: the series'
+     * second term and q_lo's part both count), d_due a pure scaling 0.01 q_hi
+     * before the applying one, so that |q| after it is |q + d| / |q|
+     * (1.00999...), where renormalize would give 1. */
+    vsr_att s;
+    vsr_att_init(&s, q0, VSR_ATT_CONING2);
+    int n = 0;
+    while (!(s.since_renorm == VSR_ATT_RENORM_EVERY - 2 && s.due)) vsr_att_add_dtheta(&s, cone_like(n++));
+    s.q_lo = vsr_quat_add(s.q_lo, vsr_quat_scale(s.q_hi, 1e-5f));
+    s.q_hi = vsr_quat_scale(s.q_hi, 1.002f);
+    vsr_att_add_dtheta(&s, cone_like(n++));                    /* commits, measures */
+    VT_CHECK(s.since_renorm == VSR_ATT_RENORM_EVERY - 1 && s.due == 0);
+    vsr_att_add_dtheta(&s, cone_like(n++));                    /* the next update, pending */
+    s.d_due = vsr_quat_scale(s.q_hi, 0.01f);
+    rq h = rq_of(s.q_hi), l = rq_of(s.q_lo), d = rq_of(s.d_due);
+    rq q = { h.w + l.w, h.x + l.x, h.y + l.y, h.z + l.z }, qd = { q.w + d.w, q.x + d.x, q.y + d.y, q.z + d.z };
+    double want = rq_norm(qd) / rq_norm(q);
+    vsr_att_add_dtheta(&s, cone_like(n++));                    /* commits with the carry */
+    rq got = { (double)s.q_hi.w + (double)s.q_lo.w, (double)s.q_hi.x + (double)s.q_lo.x,
+               (double)s.q_hi.y + (double)s.q_lo.y, (double)s.q_hi.z + (double)s.q_lo.z };
+    VT_CHECK(s.since_renorm == 0);
+    VT_LE(fabs(rq_norm(got) - want), 1e-7);
+    vt_measure("coning2_carry_norm_err", fabs(rq_norm(got) - want), "");
+    /* Steps above 0.05 rad (F7): the commit renormalises at once, so the
+     * committed q stays unit through long runs of them, and vsr_att_get
+     * normalises the pending one. */
+    vsr_att_init(&s, q0, VSR_ATT_CONING2);
+    double worst = 0, worst_get = 0;
+    for (n = 0; n < 400; n++) {
+        vsr_vec3 dth = vsr_vec3_scale(cone_like(n), n % 11 == 0 ? 60.0f : 1400.0f);   /* 0.06 .. 1.5 rad */
+        vsr_att_add_dtheta(&s, dth);
+        vsr_quat c = vsr_quat_add(s.q_hi, s.q_lo);
+        double e = norm_dev(c), g = norm_dev(vsr_att_get(&s));
+        if (e > worst) worst = e;
+        if (g > worst_get) worst_get = g;
+    }
+    vt_measure("coning2_big_steps_norm_dev", worst, "");
+    vt_measure("coning2_big_steps_get_norm_dev", worst_get, "");
+    VT_LE(worst, 2e-7);
+    VT_LE(worst_get, 2e-7);
+}
+
 void suite_att(void)
 {
+    test_coning2_split();
     test_large_steps();
     test_expm1();
     test_deriv();

@@ -17,7 +17,10 @@
  * the lean path). Renormalisation is additive
  * too (q += c q, a pure scaling, so it cannot turn the attitude): every
  * update for EULER and RK4, every VSR_ATT_RENORM_EVERY updates otherwise,
- * and after any update above 0.05 rad.
+ * and after any update above 0.05 rad. CONING2's delta-angle path splits
+ * each update over two samples, so that no sample does all of it: the
+ * second sample of a pair computes it, the next one adds it (vsr_att_get
+ * applies it meanwhile), and the periodic renormalisation rides on an add.
  *
  * Inputs are checked: a sample with a non-finite component, an increment
  * |dtheta| or |omega| dt above VSR_ATT_MAX_STEP, or a dt that is not a finite
@@ -64,13 +67,15 @@ typedef struct {
     vsr_vec3 dth_lo[2];       /* their low parts (rate input) */
     float    dth_dur[2];      /* their durations, s (rate input; 0: delta-angle input) */
     vsr_vec3 phi_pend;        /* body rotation vector from the committed q_nb to the last sample */
+    vsr_quat d_due;           /* CONING2's last update q_hi (x) (Q(phi) - 1), added with the next sample */
+    float    renorm_c;        /* 1/|q| - 1, measured a commit before CONING2's renormalisation (1: stale) */
     vsr_vec3 w_hist[4];       /* rate samples, newest last */
     float    dt_hist[3];      /* their spacings, newest last */
     uint32_t accepted;        /* samples accepted since init */
     uint32_t rejected;        /* samples ignored since init */
     uint32_t n_rate;          /* rate samples in w_hist (saturates at 4) */
     uint16_t since_renorm;
-    uint8_t  method, recon, n_dth, pend, q0_ok, input;
+    uint8_t  method, input, recon, n_dth, pend, q0_ok, due;
 } vsr_att;
 
 /* Start from q0 = q_nb at the start of the first sample's interval. q0 is
@@ -139,15 +144,21 @@ bool vsr_att_q0_valid(const vsr_att *s);
  * where sin(|phi| / 2) nears 0 (|phi| near 2 pi).
  * A non-finite phi, or one whose |phi|^2 overflows, gives 0 (no rotation). */
 vsr_quat vsr_rotvec_expm1_large(vsr_vec3 phi);
-VSR_INLINE vsr_quat vsr_rotvec_expm1(vsr_vec3 phi)
+/* vsr_rotvec_expm1's series for n2 = |phi|^2 < 0.09 (no check): for a
+ * caller that knows the range already. */
+VSR_INLINE vsr_quat vsr_rotvec_expm1_small(vsr_vec3 phi, float n2)
 {
-    float n2 = phi.x * phi.x + phi.y * phi.y + phi.z * phi.z;
-    if (!(n2 < 0.09f)) return vsr_rotvec_expm1_large(phi);
     /* cos(n/2) - 1 and sin(n/2)/n: omitted terms n^8/10321920 and n^6/645120. */
     float cm1 = n2 * (-0.125f + n2 * (1.0f / 384.0f - n2 * (1.0f / 46080.0f)));
     float f = 0.5f + n2 * (-1.0f / 48.0f + n2 * (1.0f / 3840.0f));
     vsr_quat e; e.w = cm1; e.x = f * phi.x; e.y = f * phi.y; e.z = f * phi.z;
     return e;
+}
+VSR_INLINE vsr_quat vsr_rotvec_expm1(vsr_vec3 phi)
+{
+    float n2 = phi.x * phi.x + phi.y * phi.y + phi.z * phi.z;
+    if (!(n2 < 0.09f)) return vsr_rotvec_expm1_large(phi);
+    return vsr_rotvec_expm1_small(phi, n2);
 }
 
 #endif
