@@ -381,7 +381,7 @@ TXT
     print "  No pivot choice, no check, no fallback, so it is wrong near pi and far from a rotation; its cost"
     print "  is a lower bound for any routine with that contract built this way."
     print "- **quat_from_mat3_defect1e-5, _defect1e-4, _far**: from_mat3 on DCMs with drift (each entry of a rotation"
-    print "  off by up to 1e-5: mostly still the fast path; 1e-4: mostly the rank-one steps) and on matrices with entries"
+    print "  off by up to 1e-5: the fast path; 1e-4: the fast path or the rank-one steps, about half each) and on matrices with entries"
     print "  uniform in [-1, 1] (far from any rotation: mostly the Jacobi sweeps)."
     print "  The first four inputs have their largest component in w, x, y and z in turn, so the 8 calls"
     print "  take every branch of Shepperd'"'"'s pivot. **worst call**: the slowest of the 8 (the integrator: the"

@@ -128,14 +128,10 @@ static inline float off_axis(vsr_quat p, float s, vsr_quat q, float t)
 
 /* Shepperd: a column of K + I with a large diagonal kk (4w^2, 4x^2, 4y^2 or
  * 4z^2) is q scaled by 4 q_k, never a cancelled small number (exact near pi
- * about any axis). The first step takes one with kk >= 1 (|q_k| >= 1/2) as
- * soon as it is known, for any M: w when kw = 1 + tr >= 1 (so a zero M gives
- * the identity), otherwise the largest of the other three (they sum to
- * 3 - tr > 3). The power steps start from the largest of all four. */
-static inline vsr_quat shepperd_column(const bar_itzhack *k, bool largest, float *kk)
+ * about any axis). The power steps start from the largest of the four. */
+static inline vsr_quat shepperd_column(const bar_itzhack *k, float *kk)
 {
-    if (largest ? k->kw >= k->kx && k->kw >= k->ky && k->kw >= k->kz : k->kw >= 1.0f)
-                                          { *kk = k->kw; return vsr_quat_make(k->kw, k->a, k->b, k->c); }
+    if (k->kw >= k->kx && k->kw >= k->ky && k->kw >= k->kz) { *kk = k->kw; return vsr_quat_make(k->kw, k->a, k->b, k->c); }
     if (k->kx >= k->ky && k->kx >= k->kz) { *kk = k->kx; return vsr_quat_make(k->a, k->kx, k->d, k->e); }
     if (k->ky >= k->kz)                   { *kk = k->ky; return vsr_quat_make(k->b, k->d, k->ky, k->f); }
     *kk = k->kz;
@@ -249,7 +245,7 @@ VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see ty
     if (!rotation_scale(M, &S)) return vsr_quat_identity();   /* zero or non-finite M */
     bar_itzhack k = bi_of(&S);
     float kk, all = bi_frob2(&k);                              /* 16 to rounding */
-    vsr_quat q = vsr_quat_normalize(shepperd_column(&k, true, &kk));
+    vsr_quat q = vsr_quat_normalize(shepperd_column(&k, &kk));
     for (int it = 0; it < FROM_MAT3_MAX_STEPS; it++) {
         vsr_quat p = bi_mul(&k, q);
         float lambda = vsr_quat_dot(p, q);
@@ -274,7 +270,7 @@ VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see ty
  * |dG|_F <= 2^-24 (kk |K + I|_F + |G|_F), kk |K + I|_F <= pk + |G|_F).
  * Asking e < beta / 32 (the largest eigenvalue is then the one near beta)
  * puts the start within tan 0.0323, and four steps within 0.0323 / 31^4 =
- * 3.5e-8 < 2^-24.5 whatever the residual: a DCM with drift from about 1e-5
+ * 3.5e-8 < 2^-24.5 whatever the residual: a DCM with drift from about 5e-5
  * to 3e-2 is settled here, without rescaling. The residual res (as in
  * vsr_quat_from_mat3: d <= res / (kk pk)) only says when fewer steps do:
  * d^2 (e / beta)^(2n) < 2^-49, (e / beta)^2 <= gb / pk^2. p is the first step,
@@ -300,63 +296,74 @@ static bool rank_one_steps(const bar_itzhack *k, vsr_quat col, float kk, float p
     return true;
 }
 
-/* from_mat3 past its fast path, with Shepperd's column col of M's K + I and
- * the step p taken from it: the rank-one steps, else the power steps. Out of
- * line, and given M rather than K + I, so that the fast path keeps K + I in
- * registers (see types.h). Unit. */
-VSR_COLD static vsr_quat from_mat3_slow(const vsr_mat3 *M, vsr_quat col, vsr_quat p, float kk, float pk, float res)
+/* from_mat3 past its fast path: the rank-one steps from Shepperd's column
+ * (the largest), else the power steps. Out of line, and given M alone, so
+ * that the fast path keeps K + I in registers and passes nothing on (see
+ * types.h). Unit, w >= 0. */
+VSR_COLD static vsr_quat from_mat3_slow(const vsr_mat3 *M)
 {
     bar_itzhack k = bi_of(M);
-    if (!rank_one_steps(&k, col, kk, pk, res, &p))
-        return power_steps(M);       /* far from a rotation, zero, non-finite or extreme M */
-    float pp = vsr_quat_dot(p, p);
-    return vsr_quat_scale(p, VSR_SQRTF(pp) * (1.0f / pp));
+    float kk;
+    vsr_quat col = shepperd_column(&k, &kk), p = bi_mul(&k, col);
+    float pk = vsr_quat_dot(col, col), res = off_axis(p, kk, col, pk), r = 1.0f;
+    if (!rank_one_steps(&k, col, kk, pk, res, &p)) {
+        p = power_steps(M);          /* far from a rotation, zero, non-finite or extreme M */
+    } else {
+        float pp = vsr_quat_dot(p, p);
+        r = VSR_SQRTF(pp) * (1.0f / pp);
+    }
+    return vsr_quat_scale(p, p.w < 0.0f ? -r : r);
 }
 
+/* from_mat3's fast path on Shepperd's column col of K + I (row k, col_k =
+ * kk), given what its certificate needs of the rest of K + I: the 3 x 3
+ * block off row and column k (diagonal r0, r1, r2; r01, r02, r12) and col's
+ * other entries c0, c1, c2 in the same order. One power step p = (K + I)
+ * col, certified by how far K + I is from the rank one col col^T / kk
+ * (rank_one_steps has the argument): with e >= |K + I - col col^T / kk|_2
+ * and beta = pk / kk, every other eigenvalue lies within e of 0, col within
+ * sin e / (beta - e) of the largest one's eigenvector (Davis-Kahan), and
+ * the step shrinks that tangent by e / (beta - e) once more. G = kk (K + I)
+ * - col col^T has row and column k zero, so its block gives |G|_F^2 >=
+ * (kk e)^2; bound adds rank_one_steps' margin for G's rounding, and
+ * (e / beta)^2 <= bound / pk^2 < 2^-26 leaves the step within 2^-26
+ * (1 + 2^-12)^2 of the eigenvector: p is the answer. An orthonormal M has
+ * e at rounding level (bound near 2^-40 pk^2); a DCM with drift up to about
+ * 5e-5 passes too (each entry off by that much; half of them at 1e-4);
+ * beyond, rank_one_steps (drift up to about 3e-2), then the power steps. The comparison is strict, so a NaN or an overflow fails.
+ * The fast 1/|p| needs no range check: the eigenvalues sum to 4 and all but
+ * beta are within e of 0, so beta is in [3.99, 4.01], kk in [1, 4.01],
+ * 1 <= pk <= 17 and |p|^2 < 300. p_k is pk (row k of K + I times col).
+ * Inline in each pivot's branch: no join, no register shuffle. */
+static VSR_ALWAYS_INLINE vsr_quat from_column(const vsr_mat3 *M, const bar_itzhack *k, vsr_quat col, float kk,
+                                   float r0, float r1, float r2, float r01, float r02, float r12,
+                                   float c0, float c1, float c2)
+{
+    float g0 = kk * r0 - c0 * c0, g1 = kk * r1 - c1 * c1, g2 = kk * r2 - c2 * c2;
+    float g01 = kk * r01 - c0 * c1, g02 = kk * r02 - c0 * c2, g12 = kk * r12 - c1 * c2;
+    float g = (g0 * g0 + g1 * g1 + g2 * g2) + 2.0f * (g01 * g01 + g02 * g02 + g12 * g12);
+    float pk = vsr_quat_dot(col, col), pk2 = pk * pk;
+    if (!((2.0f + 0x1p-16f) * g + 0x1p-46f * pk2 < 0x1p-26f * pk2))
+        return from_mat3_slow(M);                    /* drift beyond 5e-5, far, zero, non-finite */
+    vsr_quat p = bi_mul(k, col);
+    float pp = vsr_quat_dot(p, p);
+    float r = VSR_SQRTF(pp) * (1.0f / pp);           /* 1/|p|: independent operations, as in vsr_quat_normalize */
+    return vsr_quat_scale(p, p.w < 0.0f ? -r : r);   /* w >= 0 */
+}
+
+/* Shepperd's pivot, taken as soon as kk >= 1 (|q_k| >= 1/2) is known, for
+ * any M: w when kw = 1 + tr >= 1 (so a zero M gives the identity),
+ * otherwise the largest of the other three (they sum to 3 - tr > 3). */
 vsr_quat vsr_quat_from_mat3(vsr_mat3 M)
 {
     bar_itzhack k = bi_of(&M);
-    float kk;
-    vsr_quat col = shepperd_column(&k, false, &kk);
-    /* One power step p = (K + I) col from Shepperd's column. Its pivot entry
-     * is |col|^2 = pk (col is row k of the symmetric K + I), so kk p - pk col
-     * is zero for an eigenvector; res, its size, bounds the angle between p
-     * and col (times kk pk). p is the answer when two things hold:
-     * - lambda = pk / kk is the largest eigenvalue by far. Being an
-     *   eigenvector is not enough: M = 7/6 J - 1/2 I (J all ones) has the
-     *   exact eigenvector (3, 0, 0, 0) in its w column, eigenvalue 3, and its
-     *   nearest rotation is pi about (1, 1, 1), eigenvalue 5. The squares of
-     *   the other eigenvalues mu sum to |K + I|_F^2 - lambda^2 ((t - pk2) /
-     *   kk^2), asked to be below lambda^2 / 1024: every |mu| <= lambda / 32.
-     * - the step is done: a start within angle d of the eigenvector ends it
-     *   within d |mu| / (lambda - |mu|), and d <= res / (kk pk) lambda /
-     *   (lambda - |mu|); with |mu| taken from |t - pk2| (plus 2^-18 t, well
-     *   above its rounding, which keeps |mu| >= 2^-7; the absolute value
-     *   because pk / kk is lambda only for an eigenvector, and a col that is
-     *   not one makes t - pk2 anything: then the residual fails) the bound must be
-     *   within 2^-24.5. An orthonormal M passes with a residual at rounding
-     *   level; a DCM with drift up to about 1e-5 passes too (1e-6 always, 1e-5
-     *   nine times in ten); beyond, rank_one_steps (drift up to about
-     *   3e-2), then the power steps.
-     * Both comparisons are strict, so a NaN or an overflow (inf < inf) fails.
-     * The fast 1/|p| needs no range check: the eigenvalues sum to 4, so the
-     * others' bound lambda / 32 puts lambda in [3.6, 4.5] and |K + I|_F near
-     * it, hence 1 <= kk^4 <= pk^2 <= |p|^2 < 1e4. */
-    float all = bi_frob2(&k);
-    vsr_quat p = bi_mul(&k, col);
-    float pk = vsr_quat_dot(col, col);
-    float res = off_axis(p, kk, col, pk);
-    float pp = vsr_quat_dot(p, p);
-    float pk2 = pk * pk, kp = kk * pk, t = all * (kk * kk);   /* t - pk2 = kk^2 sum mu^2 */
-    float bound = fabsf(t - pk2) + 0x1p-18f * t;       /* above kk^2 sum mu^2 and its rounding */
-    float r;
-    if (t < (1.0f + 0x1p-10f) * pk2 && res * res * bound < 0x1p-49f * (kp * kp) * pk2) {   /* NaN or inf fails */
-        r = VSR_SQRTF(pp) * (1.0f / pp);   /* 1/|p|: independent operations, as in vsr_quat_normalize */
-    } else {
-        p = from_mat3_slow(&M, col, p, kk, pk, res);   /* drift beyond 1e-5, far, zero, non-finite: unit */
-        r = 1.0f;
-    }
-    return vsr_quat_scale(p, p.w < 0.0f ? -r : r);   /* w >= 0 */
+    if (k.kw >= 1.0f)
+        return from_column(&M, &k, vsr_quat_make(k.kw, k.a, k.b, k.c), k.kw, k.kx, k.ky, k.kz, k.d, k.e, k.f, k.a, k.b, k.c);
+    if (k.kx >= k.ky && k.kx >= k.kz)
+        return from_column(&M, &k, vsr_quat_make(k.a, k.kx, k.d, k.e), k.kx, k.kw, k.ky, k.kz, k.b, k.c, k.f, k.a, k.d, k.e);
+    if (k.ky >= k.kz)
+        return from_column(&M, &k, vsr_quat_make(k.b, k.d, k.ky, k.f), k.ky, k.kw, k.kx, k.kz, k.a, k.c, k.e, k.b, k.d, k.f);
+    return from_column(&M, &k, vsr_quat_make(k.c, k.e, k.f, k.kz), k.kz, k.kw, k.kx, k.ky, k.a, k.b, k.d, k.c, k.e, k.f);
 }
 
 /* copysignf(0.5f, x) as four integer instructions (gcc 12 spends six). */

@@ -98,10 +98,10 @@ vsr_mat3 vsr_quat_to_mat3(vsr_quat u);
  * rotation (Frobenius) for any other M, however far from one (det < 0 too).
  * Shepperd's method picks a well-conditioned pivot (exact near pi about any
  * axis); shifted power steps on Bar-Itzhack's K matrix then make it the
- * eigenvector of K's largest eigenvalue (Davenport's q-method): one step and
- * a check for an orthogonal M or one with drift up to about 1e-5; up to four
- * steps, certified by how far K is from rank one, for drift up to about
- * 3e-2; beyond, power steps on M brought to a rotation's scale (|M|_F =
+ * eigenvector of K's largest eigenvalue (Davenport's q-method), certified
+ * by how far K is from rank one: one step for an orthogonal M or one with
+ * drift up to about 5e-5 (each entry off by that much; half of those at
+ * 1e-4); up to four steps for drift up to about 3e-2; beyond, power steps on M brought to a rotation's scale (|M|_F =
  * sqrt(3); the nearest rotation does not change, so s R for any s > 0 gives
  * R), a few for a defect up to about 0.1. An M those steps cannot settle or
  * certify (far from any rotation) goes to Jacobi sweeps on K. Where K's two largest eigenvalues nearly tie, the nearest

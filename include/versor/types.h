@@ -32,12 +32,16 @@ typedef struct { float roll, pitch, yaw; } vsr_euler; /* rad, ZYX: Rz(yaw) Ry(pi
 /* For src/: keep a rarely taken path out of line, so that its register use
  * does not make every call of the common path save s16-s31 (gcc, clang;
  * elsewhere no effect). VSR_COLD also lays it out as unlikely. */
+/* VSR_ALWAYS_INLINE: a helper that must be copied into each caller (one
+ * copy per branch, so that the branches do not join). */
 #if defined(__GNUC__)
 #define VSR_NOINLINE __attribute__((noinline))
 #define VSR_COLD __attribute__((noinline, cold))
+#define VSR_ALWAYS_INLINE inline __attribute__((always_inline))
 #else
 #define VSR_NOINLINE
 #define VSR_COLD
+#define VSR_ALWAYS_INLINE inline
 #endif
 
 /* Hand-ordered FPU code for the Cortex-M with a single-precision FPU and
