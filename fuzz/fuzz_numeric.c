@@ -317,7 +317,9 @@ static void check_rotvec(vsr_vec3 a, vsr_quat q)
         CHECK(q_finite(r), "from_rotvec" VF " = " QF ": NaN/Inf for finite input", VA(a), QA(r));
         CHECK(q_unit_err(r) <= 4.0 * EPS, "from_rotvec" VF " = " QF " not unit", VA(a), QA(r));
         double n = dv_norm(dv_of(a));
-        if (n <= PI) CHECK(r.w >= 0.0f, "from_rotvec" VF " w < 0 with |a| <= pi", VA(a));
+        /* rotation.h: w >= 0 for |a| <= pi up to the rounding of |a|, which
+         * reaches float pi (w = -4.4e-8) from 2 ulp below pi */
+        if (n <= PI - 3.0 * 0x1p-22) CHECK(r.w >= 0.0f, "from_rotvec" VF " w < 0 with |a| <= pi - 3 ulp", VA(a));
         if (n < 100.0) {
             double h = 0.5 * n, f = n > 0.0 ? sin(h) / n : 0.5;
             dq ref = { cos(h), f * a.x, f * a.y, f * a.z };
