@@ -32,7 +32,8 @@ LCM traffic stays there, then checks:
     UNACCOUNTED n on health messages that do not close, and sim-summary
     --check fails on those and on a node exit report that differs;
   - sim-summary --check's samples account: sent = ok + invalid + lost (a
-    repeat is no sample sent; a time_backwards may be one with a new seq);
+    repeat is no sample sent; a time_backwards may be one with a new seq;
+    the seqs a resync onto old samples made the node count twice come off);
   - logs cut short (in the sync word, the header, the channel name, the
     data, at an event boundary) and damaged in the middle (garbage, half an
     event, zeros at the end, a channel name that is not UTF-8): every tool
@@ -776,14 +777,7 @@ def test_sample_account(workdir):
         simdir = os.path.join(workdir, "samples-%d-sim" % n)
         os.makedirs(simdir, exist_ok=True)
         write_pairs_log(os.path.join(simdir, "run.lcmlog"), 3)
-        with open(os.path.join(simdir, "sim.out"), "w") as f:
-            f.write("sim.samples=%d\n" % sent)
-        with open(os.path.join(simdir, "node.out"), "w") as f:
-            books = dict(dict.fromkeys(("samples_ok", "samples_invalid", "samples_lost", "dup_samples",
-                                        "time_backwards"), 0), **books)
-            books["samples_in"] = sum(books[k] for k in ("samples_ok", "samples_invalid", "dup_samples",
-                                                         "time_backwards"))
-            f.write("".join("node.%s=%d\n" % kv for kv in books.items()))
+        write_books(simdir, sent, books)
         r = tool("sim-summary", "--dir", simdir, "--check")
         line = [x for x in r.stdout.splitlines() if "samples sent (" in x]
         check("%s: sim-summary's samples check %s" % (what, "passes" if good else "fails"),
@@ -793,6 +787,67 @@ def test_sample_account(workdir):
     check("sim-summary --help: frames sent = received + kernel drops; samples sent = ok + invalid + lost",
           r.returncode == 0 and "frames sent = received + kernel drops;" in text
           and "samples sent = ok + invalid + lost," in text and "lost-in-kernel" not in text, text[-900:])
+
+
+def write_books(simdir, sent, books):
+    """sim.out with sent samples and node.out with the node's sample counters books (the rest 0)."""
+    with open(os.path.join(simdir, "sim.out"), "w") as f:
+        f.write("sim.samples=%d\n" % sent)
+    with open(os.path.join(simdir, "node.out"), "w") as f:
+        books = dict(dict.fromkeys(("samples_ok", "samples_invalid", "samples_lost", "dup_samples",
+                                    "time_backwards"), 0), **books)
+        books["samples_in"] = sum(books[k] for k in ("samples_ok", "samples_invalid", "dup_samples",
+                                                     "time_backwards"))
+        f.write("".join("node.%s=%d\n" % kv for kv in books.items()))
+
+
+def write_records_log(path, sent, records):
+    """A real log of the truth of seqs 0..sent-1 (1 kHz from t0 5 s) and the node's attitude records,
+    (seq, sample_time_us) in the node's order."""
+    t0 = 5000000
+    log = V.lcm.EventLog(path, "w", overwrite=True)
+    ts = 0
+    for ch, m in ([(V.CH_TRUTH, _truth(k, t0 + 1000 * k, (1, 0, 0, 0))) for k in range(sent)]
+                  + [(V.CH_ATTITUDE, _att(k, t, (1, 0, 0, 0))) for k, t in records]):
+        ts += 1000
+        log.write_event(ts, ch, m.encode())
+    log.close()
+
+
+def test_resync_recount(workdir):
+    print("sim-summary --check: a resync onto old samples makes the node count seqs twice; they come off")
+    t0 = 5000000
+    at = lambda ks: [(k, t0 + 1000 * k) for k in ks]  # noqa: E731  records on the sender's timeline
+    # The real node's records and counters (libversor, both encodings; tests/test_node.c
+    # quiet_copies_taken_as_restart has the same shape): seqs 0..39, a 100 ms pause (> stale_us),
+    # stray copies of 20..24 (old seq and time: 4 time_backwards, then a resync onto 24, which
+    # restarts the books there), the sender resumes at 40..69. Sent 70; ok 71 + lost 15 counts
+    # 24..39 twice.
+    copies = at(range(40)) + at([24]) + at(range(40, 70))
+    # Sample 30's time a bogus 2 s ahead: 31..34 time_backwards with a seq ahead, resync onto 35.
+    jump = at(range(30)) + [(30, t0 + 30000 + 2000000)] + at(range(35, 70))
+    cases = (("a resync onto copies of old samples (ok 71, lost 15: 16 seqs twice)", copies,
+              dict(samples_ok=71, samples_lost=15, time_backwards=4), True),
+             ("the same with 5 seqs unaccounted (lost 10)", copies,
+              dict(samples_ok=71, samples_lost=10, time_backwards=4), False),
+             ("a resync after a bogus time jump ahead (no seq twice)", jump,
+              dict(samples_ok=66, time_backwards=4), True))
+    for n, (what, records, books, good) in enumerate(cases):
+        simdir = os.path.join(workdir, "resync-%d-sim" % n)
+        os.makedirs(simdir, exist_ok=True)
+        write_records_log(os.path.join(simdir, "run.lcmlog"), 70, records)
+        write_books(simdir, 70, books)
+        r = tool("sim-summary", "--dir", simdir, "--check")
+        line = [x for x in r.stdout.splitlines() if "samples sent (" in x]
+        twice = records is copies
+        check("%s: sim-summary's samples check %s%s" % (what, "passes" if good else "fails",
+                                                        ", naming the 16 seqs counted twice" if twice else ""),
+              len(line) == 1 and line[0].startswith("  ok   " if good else "  FAIL ")
+              and ("- the 16 seqs a resync onto old samples counted twice" in line[0]) == twice,
+              "%s" % (line or r.stdout[-400:]))
+        if n == 0:
+            check("sim-summary's samples line says 16 seqs were counted twice",
+                  ", 16 seqs counted twice after a resync onto old samples\n" in r.stdout, r.stdout[:600])
 
 
 def write_pairs_log(path, n):
@@ -1035,6 +1090,7 @@ def main():
     test_monitor_join(args.workdir)
     test_frame_account(args.workdir)
     test_sample_account(args.workdir)
+    test_resync_recount(args.workdir)
     test_cut_short(args.workdir)
     test_lcm_spy(tel, args.workdir)
     print("%d passed, %d failed" % (passed, failed))
