@@ -33,7 +33,8 @@ LCM traffic stays there, then checks:
     --check fails on those and on a node exit report that differs;
   - sim-summary --check's samples account: sent = ok + invalid + lost (a
     repeat is no sample sent; a time_backwards may be one with a new seq;
-    the seqs a resync onto old samples made the node count twice come off);
+    the seqs a resync onto old samples made the node count twice come off;
+    the seqs sent before the first the node received are lost);
   - logs cut short (in the sync word, the header, the channel name, the
     data, at an event boundary) and damaged in the middle (garbage, half an
     event, zeros at the end, a channel name that is not UTF-8): every tool
@@ -850,6 +851,38 @@ def test_resync_recount(workdir):
                   ", 16 seqs counted twice after a resync onto old samples\n" in r.stdout, r.stdout[:600])
 
 
+def test_lost_before_first(workdir):
+    print("sim-summary: the seqs sent before the first the node received are lost, in no node counter")
+    t0 = 5000000
+    at = lambda ks: [(k, t0 + 1000 * k) for k in ks]  # noqa: E731  records on the sender's timeline
+    # The real node's records and counters (libversor, both encodings): the sender's first 3 of
+    # 70 never reach the node (ok 67, lost 0); the first 16 of 86 never do, then the stream of
+    # test_resync_recount 16 seqs on (stray copies of 36..40 after a pause), whose 16 seqs counted
+    # twice made ok 71 + lost 15 add up to the 86 sent without the 16 lost at the start.
+    cases = (("the first 3 samples lost", 70, at(range(3, 70)), dict(samples_ok=67), True, 3, 0),
+             ("the same with one more unaccounted (ok 66)", 70, at(range(3, 70)), dict(samples_ok=66), False, 3, 0),
+             ("the first 16 lost, and 16 seqs counted twice by a resync onto old samples", 86,
+              at(range(16, 56)) + at([40]) + at(range(56, 86)),
+              dict(samples_ok=71, samples_lost=15, time_backwards=4), True, 31, 16))
+    for n, (what, sent, records, books, good, lost, twice) in enumerate(cases):
+        simdir = os.path.join(workdir, "head-%d-sim" % n)
+        os.makedirs(simdir, exist_ok=True)
+        write_records_log(os.path.join(simdir, "run.lcmlog"), sent, records)
+        write_books(simdir, sent, books)
+        r = tool("sim-summary", "--dir", simdir, "--check")
+        before = records[0][0]
+        line = [x for x in r.stdout.splitlines() if "samples sent (" in x]
+        check("%s: sim-summary's samples check %s, counting the %d sent before the first seq received"
+              % (what, "passes" if good else "fails", before),
+              len(line) == 1 and line[0].startswith("  ok   " if good else "  FAIL ")
+              and " + the %d sent before the first seq the node received" % before in line[0],
+              "%s" % (line or r.stdout[-400:]))
+        check("%s: sim-summary's samples line says lost %d (%d before the first seq the node received)"
+              % (what, lost, before),
+              "lost %d (%d before the first seq the node received), " % (lost, before) in r.stdout
+              and ("%d seqs counted twice" % twice in r.stdout) == bool(twice), r.stdout[:600])
+
+
 def write_pairs_log(path, n):
     """A real log of n truth/attitude pairs (seq 0..n-1); returns the end offset of every event."""
     log = V.lcm.EventLog(path, "w", overwrite=True)
@@ -1091,6 +1124,7 @@ def main():
     test_frame_account(args.workdir)
     test_sample_account(args.workdir)
     test_resync_recount(args.workdir)
+    test_lost_before_first(args.workdir)
     test_cut_short(args.workdir)
     test_lcm_spy(tel, args.workdir)
     print("%d passed, %d failed" % (passed, failed))
