@@ -34,7 +34,11 @@
 #define BENCH_N 8
 #define BENCH_PASSES 1
 #define BENCH_REPS 1
-#define TRACE_ATT_BLOCKS 16   /* 128 integrator samples: one renormalisation of CONING2 (every 64 updates of 2 samples) */
+/* Integrator rows trace one renormalisation period, so that its mean holds
+ * one renormalisation: 64 updates of 2 samples (CONING2, RK4 on delta-angles:
+ * 128 samples) or of 3 (CONING3: 192); the node rows 128 samples too. */
+#define TRACE_ATT_BLOCKS 16
+#define TRACE_ATT_BLOCKS_CONING3 24
 #endif
 #ifndef BENCH_N
 #define BENCH_N 256        /* inputs per block */
@@ -458,6 +462,16 @@ static void att_prepare(const struct routine *r)
     }
 }
 
+#ifdef BENCH_TRACE
+/* Blocks of BENCH_N calls a row traces: one for a routine, a renormalisation
+ * period for the integrator, as many for the node. */
+static int trace_blocks(const struct routine *r)
+{
+    if (r->method == VSR_ATT_CONING3) return TRACE_ATT_BLOCKS_CONING3;
+    return r->method >= 0 || r->prep ? TRACE_ATT_BLOCKS : 1;
+}
+#endif
+
 int main(void)
 {
     make_inputs();
@@ -466,15 +480,14 @@ int main(void)
      * integrator: TRACE_ATT_BLOCKS x BENCH_N samples); rows are separated by
      * bench_row_done() and listed first so the trace can be attributed. */
     for (unsigned k = 0; k < NROUTINES; k++)
-        printf("trace %u %s %u\n", k, routines[k].name,
-               routines[k].method >= 0 || routines[k].prep ? (unsigned)(TRACE_ATT_BLOCKS * BENCH_N) : (unsigned)BENCH_N);
+        printf("trace %u %s %u\n", k, routines[k].name, (unsigned)(trace_blocks(&routines[k]) * BENCH_N));
     for (unsigned k = 0; k < NROUTINES; k++) {
         const struct routine *r = &routines[k];
         if (r->method >= 0) att_prepare(r);
         if (r->prep) r->prep();
         r->set(0);
         bench_row_done();
-        for (int b = 0; b < (r->method >= 0 || r->prep ? TRACE_ATT_BLOCKS : 1); b++) r->call();
+        for (int b = 0; b < trace_blocks(r); b++) r->call();
     }
     bench_row_done();
     return checksum() != checksum();         /* keeps the outputs live */

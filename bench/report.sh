@@ -356,7 +356,7 @@ TXT
     print "  function'"'"'s own straight-line instructions. Includes the return, not the caller'"'"'s argument moves."
     print "- **M4F cycles/call**: `llvm-mca-14 -mtriple=thumbv7em-none-eabihf -mcpu=cortex-m4 -iterations=1` on the"
     print "  instruction stream QEMU actually executed (`-singlestep -d exec`), callees such as sinf included:"
-    print "  each of 8 calls modelled from an empty pipeline and averaged; the integrator'"'"'s 128 samples as one"
+    print "  each of 8 calls modelled from an empty pipeline and averaged; the integrator'"'"'s samples (below) as one"
     print "  back-to-back stream, per sample (and each sample alone, from an empty pipeline, for its worst"
     print "  sample). Calls are modelled as the branches they are (llvm-mca would charge 100 cycles). The"
     print "  cycles are over the first 8 inputs, the instructions over all 256, so a data-dependent row"
@@ -385,11 +385,11 @@ TXT
     print "  uniform in [-1, 1] (far from any rotation: mostly the Jacobi sweeps)."
     print "  The first four inputs have their largest component in w, x, y and z in turn, so the 8 calls"
     print "  take every branch of Shepperd'"'"'s pivot. **worst call**: the slowest of the 8 (the integrator: the"
-    print "  slowest of its 128 samples, each modelled alone); a target is met only when the mean and every"
+    print "  slowest of its samples, each modelled alone); a target is met only when the mean and every"
     print "  call are within it. The integrator'"'"'s verdict gives both: CONING2 computes an update on every"
     print "  second sample and adds it on the next, and renormalises once every 64 updates, measured on one"
-    print "  add and applied on the next (128 samples: once in the trace; CONING3'"'"'s one in 192 samples falls"
-    print "  outside it, so its mean leaves that cost out)."
+    print "  add and applied on the next. Each integrator row traces one renormalisation period, so its mean"
+    print "  holds one: 128 samples (64 updates of 2), 192 for CONING3 (64 of 3); the node rows 128 samples."
   }
   function tgt(r, imax, cmax, text, emax,   ins, cyc, mean_ok, all_ok, ok, worst, note) {
     ins = m4_ins(r); cyc = m4_cyc(r); mean_ok = 1
