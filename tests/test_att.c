@@ -1266,8 +1266,36 @@ static void test_coning2_split(void)
     VT_LE(worst_get, 2e-7);
 }
 
+/* |q| - 1 of vsr_att_get at constant updates just below the 0.05-rad
+ * threshold that renormalises at once, where the rounding of Q(phi) - 1
+ * adds up over VSR_ATT_RENORM_EVERY updates (found by an audit of the
+ * documented bound, 2026-12-14: 5.6e-7 where att.h said ~2e-7): within
+ * att.h's 6e-7 there and its ~2e-7 at 0.0125 rad per update, every method. */
+static void test_norm_near_big_step(void)
+{
+    static const int per_update[5] = { 1, 1, 2, 2, 3 };   /* EULER, EXACT, RK4, CONING2, CONING3 */
+    static const double update[2] = { 0.0125, 0.0499 };
+    double worst[2] = { 0, 0 };
+    for (int m = VSR_ATT_EULER; m <= VSR_ATT_CONING3; m++)
+        for (int u = 0; u < 2; u++) {
+            float a = (float)(update[u] / per_update[m] / sqrt(3.0));
+            vsr_att s;
+            vsr_att_init(&s, vsr_quat_identity(), (vsr_att_method)m);
+            for (int k = 0; k < 3000; k++) {
+                vsr_att_add_dtheta(&s, vsr_vec3_make(a, a, a));
+                double e = norm_dev(vsr_att_get(&s));
+                if (e > worst[u]) worst[u] = e;
+            }
+        }
+    vt_measure("norm_dev_updates_0.0125", worst[0], "");
+    vt_measure("norm_dev_updates_0.0499", worst[1], "");
+    VT_LE(worst[0], 2.5e-7);
+    VT_LE(worst[1], 6e-7);
+}
+
 void suite_att(void)
 {
+    test_norm_near_big_step();
     test_coning2_split();
     test_large_steps();
     test_expm1();

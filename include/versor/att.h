@@ -119,9 +119,13 @@ void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt);
 void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt);
 
 /* q_nb at the time of the last accepted sample (w >= 0 not enforced; unit to
- * ~2e-7 for increments up to 0.05 rad per sample, to 4e-7 for any accepted
- * increment: an update above 0.05 rad is renormalised at once, fuzz finding
- * F7 in docs/fuzz-findings.md). Between whole update intervals of CONING2/3/RK4, and over the
+ * ~2e-7 for updates up to about 0.0125 rad (an update: one sample of EULER
+ * or EXACT, the two or three of a CONING2, RK4 or CONING3 interval); up to
+ * 6e-7 for updates approaching 0.05 rad, whose rounding of Q(phi) - 1 adds
+ * up over the VSR_ATT_RENORM_EVERY updates between renormalisations (5.6e-7
+ * measured: EXACT at 0.0499 rad per sample); 4e-7 for larger ones: an update
+ * above 0.05 rad is renormalised at once, fuzz finding F7 in
+ * docs/fuzz-findings.md). Between whole update intervals of CONING2/3/RK4, and over the
  * provisional last rate interval of RECON_CUBIC, it is the committed attitude
  * propagated by the pending increments (their two-sample composition); that
  * propagation is recomputed, never accumulated. */
