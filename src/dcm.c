@@ -265,9 +265,12 @@ VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see ty
  * by e / (beta - e) or better, and col starts within sin = e / (beta - e)
  * of it (Davis-Kahan). G = kk (K + I) - col col^T is evaluated entry by entry
  * (no difference of large sums, unlike |K + I|_F^2 - lambda^2): its rounding
- * stays near 2^-24 pk, so e is known to about 2^-23 beta. gb bounds kk^2 e^2
- * = |G|_F^2 (the factor 2 and the 2^-46 pk^2 cover the rounding of G:
- * |dG|_F <= 2^-24 (kk |K + I|_F + |G|_F), kk |K + I|_F <= pk + |G|_F).
+ * stays near 2^-24 pk (2^-23 pk where the products are not fused), so e is
+ * known to about 2^-23 beta. gb bounds kk^2 e^2 = |G|_F^2 (the factor 2 and
+ * the 2^-46 pk^2 cover the rounding of G where the products are fused:
+ * |dG|_F <= 2^-24 (kk |K + I|_F + |G|_F), kk |K + I|_F <= pk + |G|_F;
+ * unfused, gb can fall short by another 2^-46 pk^2, far inside the slack of
+ * every threshold it meets: 2^-26 where 2^-24.5 is needed).
  * Asking e < beta / 32 (the largest eigenvalue is then the one near beta)
  * puts the start within tan 0.0323, and four steps within 0.0323 / 31^4 =
  * 3.5e-8 < 2^-24.5 whatever the residual: a DCM with drift from about 5e-5
