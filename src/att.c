@@ -487,7 +487,7 @@ static void end_rate_input(vsr_att *s)
 
 /* --- public entry points --------------------------------------------------- */
 
-static bool take_dtheta(vsr_att *s, vsr_vec3 dtheta)
+static VSR_ALWAYS_INLINE bool take_dtheta(vsr_att *s, vsr_vec3 dtheta)
 {
     float n2 = vsr_vec3_dot(dtheta, dtheta);
     if (!(n2 <= MAX_STEP2)) { s->rejected++; return false; }   /* NaN, Inf, overflow, too large */
@@ -497,11 +497,21 @@ static bool take_dtheta(vsr_att *s, vsr_vec3 dtheta)
     return true;
 }
 
+/* The first delta-angle sample after rate samples: the rate interval is
+ * closed first (a call the sample has to be kept across). */
+VSR_COLD static void add_dtheta_after_rate(vsr_att *s, float x, float y, float z)
+{
+    vsr_vec3 dtheta = v3(x, y, z);
+    if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+}
+
 /* Any method, any previous input: checks, then the common path. Out of
  * line and given three floats, so that vsr_att_add_dtheta's hot path needs
- * no stack copy of the sample. */
+ * no stack copy of the sample; the switch from rate input apart, so that
+ * this one makes no call before feed's (and keeps the sample in registers). */
 VSR_NOINLINE static void add_dtheta_any(vsr_att *s, float x, float y, float z)
 {
+    if (s->input == INPUT_RATE) { add_dtheta_after_rate(s, x, y, z); return; }
     vsr_vec3 dtheta = v3(x, y, z);
     if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
 }
