@@ -487,11 +487,13 @@ static void end_rate_input(vsr_att *s)
 
 /* --- public entry points --------------------------------------------------- */
 
-static VSR_ALWAYS_INLINE bool take_dtheta(vsr_att *s, vsr_vec3 dtheta)
+/* Checks a delta-angle sample and counts it; after_rate: the input may be
+ * rates so far (then their interval is closed first). */
+static VSR_ALWAYS_INLINE bool take_dtheta(vsr_att *s, vsr_vec3 dtheta, bool after_rate)
 {
     float n2 = vsr_vec3_dot(dtheta, dtheta);
     if (!(n2 <= MAX_STEP2)) { s->rejected++; return false; }   /* NaN, Inf, overflow, too large */
-    if (s->input == INPUT_RATE) end_rate_input(s);
+    if (after_rate && s->input == INPUT_RATE) end_rate_input(s);
     s->input = INPUT_DTHETA;
     s->accepted++;
     return true;
@@ -502,18 +504,18 @@ static VSR_ALWAYS_INLINE bool take_dtheta(vsr_att *s, vsr_vec3 dtheta)
 VSR_COLD static void add_dtheta_after_rate(vsr_att *s, float x, float y, float z)
 {
     vsr_vec3 dtheta = v3(x, y, z);
-    if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+    if (take_dtheta(s, dtheta, true)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
 }
 
-/* Any method, any previous input: checks, then the common path. Out of
- * line and given three floats, so that vsr_att_add_dtheta's hot path needs
- * no stack copy of the sample; the switch from rate input apart, so that
- * this one makes no call before feed's (and keeps the sample in registers). */
+/* Any method, any previous input but rates: checks, then the common path.
+ * Out of line and given three floats, so that vsr_att_add_dtheta's hot path
+ * needs no stack copy of the sample; the switch from rate input apart, so
+ * that this one makes no call before feed's (and keeps the sample in
+ * registers). */
 VSR_NOINLINE static void add_dtheta_any(vsr_att *s, float x, float y, float z)
 {
-    if (s->input == INPUT_RATE) { add_dtheta_after_rate(s, x, y, z); return; }
     vsr_vec3 dtheta = v3(x, y, z);
-    if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+    if (take_dtheta(s, dtheta, false)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
 }
 
 /* --- CONING2's split update (vsr_att_add_dtheta's hot path) ---------------
@@ -642,6 +644,7 @@ VSR_NOINLINE static void coning2_dtheta(vsr_att *s, float ax, float ay, float az
 void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta)
 {
     if (s->method == VSR_ATT_CONING2 && s->input == INPUT_DTHETA) coning2_dtheta(s, dtheta.x, dtheta.y, dtheta.z);
+    else if (s->input == INPUT_RATE) add_dtheta_after_rate(s, dtheta.x, dtheta.y, dtheta.z);
     else add_dtheta_any(s, dtheta.x, dtheta.y, dtheta.z);
 }
 
@@ -649,7 +652,7 @@ void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt)
 {
     settle(s);
     if (!(dt > 0.0f && dt <= FLT_MAX)) { s->rejected++; return; }
-    if (take_dtheta(s, dtheta)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), dt);
+    if (take_dtheta(s, dtheta, true)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), dt);
 }
 
 void vsr_att_add_rate(vsr_att *s, vsr_vec3 omega_b, float dt)
