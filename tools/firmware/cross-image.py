@@ -468,10 +468,14 @@ def image(target, prefix, elf, root_re, *objs):
         if None in f.calls:
             f.calls = [c for c in f.calls if c is not None]
             f.problems.append('call or branch to an address with no code (an undefined symbol)')
-    # Fall-through into the next symbol (hand-written libgcc code).
+    # Fall-through into the next symbol (hand-written libgcc code). A bl to
+    # the function's own code is gcc's Thumb-1 far branch (Cortex-M0+: no
+    # long b), which does not come back: no fall-through after it.
     for i, f in enumerate(funcs[:-1]):
         code = [x for x in f.ins if not re.match(r'^(nop|\.word|\.short|\.byte|\.insn|udf)', x[1])]
-        if code and not ends_flow(arch, code[-1]) and funcs[i + 1].addr == f.end:
+        far = (arch == 'arm' and code and re.sub(r'\.(n|w)$', '', code[-1][1]) == 'bl'
+               and target_of(code[-1][2]) is not None and f.addr <= target_of(code[-1][2]) < f.end)
+        if code and not far and not ends_flow(arch, code[-1]) and funcs[i + 1].addr == f.end:
             f.calls.append(funcs[i + 1].addr)
 
     # Library objects, their .su frames and the names shown for them.
