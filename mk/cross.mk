@@ -29,7 +29,10 @@ CROSS_LD_m0plus  := $(CROSS_CC_m0plus)
 CROSS_LD_m4f     := $(CROSS_CC_m4f)
 CROSS_LD_m7      := $(CROSS_CC_m7)
 CROSS_LD_m33     := $(CROSS_CC_m33)
-CROSS_LD_rv32imf := riscv64-unknown-elf-gcc --specs=picolibc.specs -march=rv32imf -mabi=ilp32f
+# picolibc.ld's default flash region is 64 KB: the images are measured, not
+# fitted to a part, so it is made 1 MB (the canary image with stdio, and the
+# library's own image at 52 KB, came near or past 64 KB).
+CROSS_LD_rv32imf := riscv64-unknown-elf-gcc --specs=picolibc.specs -march=rv32imf -mabi=ilp32f -Wl,--defsym=__flash_size=0x100000
 
 CROSS_FLAGS   := $(LIB_FLAGS) -Os -fstack-usage
 # No start files, no entry (-e 0): the roots are the EXTERN()s of roots.ld,
@@ -108,9 +111,9 @@ test-cross-canary: | cross-deps
 	      { k = split($$5, way, "; "); for (i = 1; i <= k; i++) if (index(way[i], "link.o > " n " [")) { print $$3 " (" $$4 "): " way[i]; exit } }' $$d/image.tsv); \
 	    [ -n "$$line" ] || { echo "test-cross: $$t: the image check names no symbol pulled in by $$n (forbidden-link.c)"; exit 1; }; \
 	    echo "test-cross: $$t: forbidden-link.c: $$n refused: $$line" | cut -c1-240; done; \
-	  for why in 'canary_vla	stack pointer set from' 'canary_vla	.su: dynamic frame' 'indirect call' 'recursion: canary_'; do \
+	  for why in 'canary_vla	stack pointer set from' 'canary_vla	.su: dynamic frame' 'indirect call' 'recursion: canary_' 'canary_self	recursion: canary_self > canary_self'; do \
 	    grep -q "^fail	.*$$why" $$d/image.tsv || { echo "test-cross: $$t: the stack check did not fail on '$$why' (forbidden-link.c)"; exit 1; }; done; \
-	  echo "test-cross: $$t: forbidden-link.c: stack refused: canary_vla's dynamic frame, canary_recurse's recursion, stdio's indirect calls"; \
+	  echo "test-cross: $$t: forbidden-link.c: stack refused: canary_vla's dynamic frame, canary_recurse's and canary_self's recursion, stdio's indirect calls"; \
 	done
 
 TEST_TARGETS += test-cross

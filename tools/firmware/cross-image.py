@@ -283,6 +283,8 @@ def analyse_arm(f, words, containing):
         if op in ('bl', 'blx') and t is not None:
             if not (f.addr <= t < f.end):
                 f.calls.append(containing(t))
+            elif t == f.addr:
+                f.calls.append(f.addr)          # calls itself (a far branch never goes to the entry)
         elif re.match(r'^b(eq|ne|cs|cc|hs|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|al)?$', op) and t is not None:
             if not (f.addr <= t < f.end):
                 f.calls.append(containing(t))
@@ -344,6 +346,8 @@ def analyse_riscv(f, containing, save_frames, words):
         elif op in ('jal', 'call') and t is not None:
             if not (f.addr <= t < f.end):
                 f.calls.append(containing(t))
+            elif t == f.addr:
+                f.calls.append(f.addr)          # calls itself
         elif (op in ('j', 'tail') or op.startswith('b')) and t is not None:
             if not (f.addr <= t < f.end):
                 f.calls.append(containing(t))

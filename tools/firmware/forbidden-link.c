@@ -32,7 +32,8 @@ float canary_fmaf(float a, float b, float c) { return fmaf(a, b, c); }
 float canary_u64(uint64_t u) { return (float)u; }
 
 /* And stacks the image check cannot bound: a variable-length array and
- * recursion (the stdio pulled in above adds indirect calls). */
+ * recursion, mutual and direct (the stdio pulled in above adds indirect
+ * calls). */
 float canary_vla(int n);
 float canary_vla(int n)
 {
@@ -45,3 +46,6 @@ unsigned canary_recurse(unsigned n);
 __attribute__((noipa)) static unsigned canary_down(unsigned n);
 unsigned canary_recurse(unsigned n) { return n ? 2u * canary_down(n - 1u) + 1u : 0u; }
 __attribute__((noipa)) static unsigned canary_down(unsigned n) { return n ? 3u * canary_recurse(n - 1u) : 1u; }
+/* A function that calls itself (two calls: gcc cannot make both a loop). */
+unsigned canary_self(unsigned n);
+unsigned canary_self(unsigned n) { return n ? canary_self(n - 1u) ^ (canary_self(n >> 1) + 1u) : 1u; }
