@@ -499,23 +499,28 @@ static VSR_ALWAYS_INLINE bool take_dtheta(vsr_att *s, vsr_vec3 dtheta, bool afte
     return true;
 }
 
+/* Any method, any previous input: checks, then the common path, given three
+ * floats (see add_dtheta_any). after_rate: the input may be rates so far. */
+static VSR_ALWAYS_INLINE void add_dtheta_floats(vsr_att *s, float x, float y, float z, bool after_rate)
+{
+    vsr_vec3 dtheta = v3(x, y, z);
+    if (take_dtheta(s, dtheta, after_rate)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+}
+
 /* The first delta-angle sample after rate samples: the rate interval is
  * closed first (a call the sample has to be kept across). */
 VSR_COLD static void add_dtheta_after_rate(vsr_att *s, float x, float y, float z)
 {
-    vsr_vec3 dtheta = v3(x, y, z);
-    if (take_dtheta(s, dtheta, true)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+    add_dtheta_floats(s, x, y, z, true);
 }
 
-/* Any method, any previous input but rates: checks, then the common path.
- * Out of line and given three floats, so that vsr_att_add_dtheta's hot path
- * needs no stack copy of the sample; the switch from rate input apart, so
- * that this one makes no call before feed's (and keeps the sample in
- * registers). */
+/* Any method, any previous input but rates. Out of line and given three
+ * floats, so that vsr_att_add_dtheta's hot path needs no stack copy of the
+ * sample; the switch from rate input apart, so that this one makes no call
+ * before feed's (and keeps the sample in registers). */
 VSR_NOINLINE static void add_dtheta_any(vsr_att *s, float x, float y, float z)
 {
-    vsr_vec3 dtheta = v3(x, y, z);
-    if (take_dtheta(s, dtheta, false)) feed(s, dtheta, v3(0.0f, 0.0f, 0.0f), 0.0f);
+    add_dtheta_floats(s, x, y, z, false);
 }
 
 /* --- CONING2's split update (vsr_att_add_dtheta's hot path) ---------------
