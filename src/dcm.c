@@ -257,6 +257,14 @@ VSR_COLD static vsr_quat power_steps(const vsr_mat3 *M)   /* out of line: see ty
     return jacobi_largest(&k);
 }
 
+/* A bound on kk^2 e^2 from g, the |G|_F^2 of G = kk (K + I) - col col^T as
+ * evaluated: the factor 2 and the 2^-46 pk^2 cover G's rounding
+ * (rank_one_steps has the argument). */
+static VSR_ALWAYS_INLINE float rank_one_bound(float g, float pk2)
+{
+    return (2.0f + 0x1p-16f) * g + 0x1p-46f * pk2;
+}
+
 /* Steps from Shepperd's column col of the K + I of an M near a rotation,
  * certified by how far K + I is from the rank one col col^T / kk. With
  * E = K + I - col col^T / kk and e >= |E|_2, every eigenvalue but the
@@ -288,7 +296,7 @@ static bool rank_one_steps(const bar_itzhack *k, vsr_quat col, float kk, float p
     float diag = (gww * gww + gxx * gxx) + (gyy * gyy + gzz * gzz);
     float off = (gwx * gwx + gwy * gwy + gwz * gwz) + (gxy * gxy + gxz * gxz + gyz * gyz);
     float pk2 = pk * pk, kp = kk * pk;
-    float gb = (2.0f + 0x1p-16f) * (diag + 2.0f * off) + 0x1p-46f * pk2;
+    float gb = rank_one_bound(diag + 2.0f * off, pk2);
     if (!(gb < 0x1p-10f * pk2)) return false;
     float lhs = res * res * gb, rhs = 0x1p-49f * (kp * kp) * pk2;
     for (int n = 1; n < FROM_MAT3_RANK_ONE_STEPS && !(lhs < rhs); n++) {
@@ -346,7 +354,7 @@ static VSR_ALWAYS_INLINE vsr_quat from_column(const vsr_mat3 *M, const bar_itzha
     float g01 = kk * r01 - c0 * c1, g02 = kk * r02 - c0 * c2, g12 = kk * r12 - c1 * c2;
     float g = (g0 * g0 + g1 * g1 + g2 * g2) + 2.0f * (g01 * g01 + g02 * g02 + g12 * g12);
     float pk = vsr_quat_dot(col, col), pk2 = pk * pk;
-    if (!((2.0f + 0x1p-16f) * g + 0x1p-46f * pk2 < 0x1p-26f * pk2))
+    if (!(rank_one_bound(g, pk2) < 0x1p-26f * pk2))
         return from_mat3_slow(M);                    /* drift beyond 5e-5, far, zero, non-finite */
     vsr_quat p = bi_mul(k, col);
     float pp = vsr_quat_dot(p, p);
