@@ -41,10 +41,10 @@ static void report(void)
 {
     fprintf(stderr, "node: %lu sequences, %lu records; recovery checked %lu (skipped: forged %lu, fuzzed config %lu, "
             "learned period off %lu); samples in %u ok %u lost %u dup %u backwards %u invalid %u; gaps bridged %u long %u; "
-            "stale %u resyncs %u wraps %u att_rejected %u numeric_faults %u\n", t_inputs, t_records, t_recovered,
+            "stale %u resyncs %u wraps %u att_rejected %u numeric_faults %u period_changes %u\n", t_inputs, t_records, t_recovered,
             t_forged, t_cfg, t_period, t_h.samples_in, t_h.samples_ok, t_h.samples_lost, t_h.dup_samples,
             t_h.time_backwards, t_h.samples_invalid, t_h.gaps_bridged, t_h.gaps_long, t_h.stale_events, t_h.resyncs,
-            t_h.time_wraps, t_h.att_rejected, t_h.numeric_faults);
+            t_h.time_wraps, t_h.att_rejected, t_h.numeric_faults, t_h.period_changes);
 }
 
 static void check_node(node_ctx *c)
@@ -204,7 +204,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (unsigned i = 0; i < n_settle; i++) (void)clean_sample(&b, c, &rate);
     bool forged = b.forged || b.odd_period;
     uint32_t per = vsr_node_get_health(&c->n)->period_us;
-    bool period_ok = per + 20u >= FB_PERIOD_US && per <= FB_PERIOD_US + 20u;
+    /* within a factor of 2 of the stream's: a learned period off by more is
+     * learned again from the clean samples (node.h), and within it the
+     * stream's intervals are no gaps */
+    bool period_ok = per / 2u < FB_PERIOD_US && FB_PERIOD_US / 2u < per;
     if (forged) t_forged++;
     else if (cfg_fuzzed) t_cfg++;
     else if (!period_ok) t_period++;
@@ -247,7 +250,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     t_h.dup_samples += h->dup_samples; t_h.time_backwards += h->time_backwards; t_h.samples_invalid += h->samples_invalid;
     t_h.gaps_bridged += h->gaps_bridged; t_h.gaps_long += h->gaps_long; t_h.stale_events += h->stale_events;
     t_h.resyncs += h->resyncs; t_h.time_wraps += h->time_wraps; t_h.att_rejected += h->att_rejected;
-    t_h.numeric_faults += h->numeric_faults;
+    t_h.numeric_faults += h->numeric_faults; t_h.period_changes += h->period_changes;
     t_inputs++;
     t_records += c->records;
     free(c);

@@ -387,10 +387,11 @@ int main(int argc, char **argv)
            "node.time_backwards=%u\nnode.samples_invalid=%u\nnode.samples_clipped=%u\nnode.gaps_bridged=%u\n"
            "node.gaps_long=%u\nnode.invalid_periods=%u\nnode.stale_events=%u\nnode.resyncs=%u\n"
            "node.time_wraps=%u\nnode.att_rejected=%u\nnode.numeric_faults=%u\nnode.output_overruns=%u\n"
-           "node.period_us=%u\n",
+           "node.period_us=%u\nnode.period_changes=%u\n",
            h->samples_in, h->samples_ok, h->samples_lost, h->dup_samples, h->time_backwards, h->samples_invalid,
            h->samples_clipped, h->gaps_bridged, h->gaps_long, h->invalid_periods, h->stale_events, h->resyncs,
-           h->time_wraps, h->att_rejected, h->numeric_faults, h->output_overruns, h->period_us);
+           h->time_wraps, h->att_rejected, h->numeric_faults, h->output_overruns, h->period_us,
+           h->period_changes);
     printf("node.records=%llu\nnode.latency_worst_us=%llu\nnode.latency_mean_us=%.1f\n",
            (unsigned long long)stp->records, (unsigned long long)stp->lat_worst_us,
            stp->lat_n ? (double)stp->lat_sum_us / (double)stp->lat_n : 0.0);

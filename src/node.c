@@ -160,9 +160,25 @@ static uint64_t resync_gap_us(const vsr_node *n)
     return ((uint64_t)n->cfg.bridge_max + 2u) * n->h.period_us;
 }
 
+/* Whole periods per in interval d, rounded: 1 when d agrees with per
+ * (32-bit when it fits, always for classic: one udiv, not __aeabi_uldivmod). */
+static uint64_t periods_in(uint64_t d, uint32_t per)
+{
+    return d < 0x80000000u ? (uint32_t)(d + per / 2u) / per : (d + per / 2u) / per;
+}
+
+/* True when interval d is off period per by a factor of 2 or more. */
+static bool rate_changed(uint64_t d, uint32_t per)
+{
+    return d / 2u >= per || d <= per / 2u;
+}
+
 /* One more learning interval, kept sorted (insertion); the eighth sets the
  * period to the mean of the middle two, rounded (>= 1: every d >= 1, so
- * learning ends there). */
+ * learning ends there). Relearning (a period known), the eighth sets it only
+ * when all eight agree with that mean (a sensor whose rate changed; not a
+ * mix of stretched and shortened intervals), and counts the change; either
+ * way the next disagreeing interval starts a new eight. */
 static void learn_period(vsr_node *n, uint32_t d)
 {
     unsigned i = n->learn_n++;
@@ -170,8 +186,27 @@ static void learn_period(vsr_node *n, uint32_t d)
     n->learn[i] = d;
     if (n->learn_n == VSR_NODE_LEARN_N) {
         uint64_t mid = (uint64_t)n->learn[VSR_NODE_LEARN_N / 2u - 1u] + n->learn[VSR_NODE_LEARN_N / 2u];
-        n->h.period_us = (uint32_t)((mid + 1u) / 2u);
+        uint32_t m = (uint32_t)((mid + 1u) / 2u);
+        n->learn_n = 0;
+        if (n->h.period_us == 0) {
+            n->h.period_us = m;
+        } else if (periods_in(n->learn[0], m) == 1u && periods_in(n->learn[VSR_NODE_LEARN_N - 1u], m) == 1u) {
+            n->h.period_us = m;
+            n->h.period_changes++;
+        }
     }
+}
+
+/* A clean interval d (consecutive seqs, nothing in between) while the
+ * learned period per is in use: one off by a factor of 2 or more is
+ * relearning evidence (a rate change below that is harmless: such
+ * intervals are no gaps, and lost samples are still bridged by seq); any
+ * other starts the count over. Jitter of up to +-33 % about the true period
+ * never relearns: the learned median is then above 2/3 of it. */
+static void relearn_period(vsr_node *n, uint64_t d, uint32_t per)
+{
+    if (d > 0xFFFFFFFFu || !rate_changed(d, per)) n->learn_n = 0;
+    else learn_period(n, (uint32_t)d);
 }
 
 static void check_stale(vsr_node *n, uint64_t now)
@@ -454,8 +489,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     uint32_t per = n->h.period_us;
     uint64_t miss_t = 0;
     if (per > 0) {
-        /* 32-bit when it fits (always for classic): one udiv, not __aeabi_uldivmod */
-        uint64_t k = d < 0x80000000u ? (uint32_t)(d + per / 2u) / per : (d + per / 2u) / per;
+        uint64_t k = periods_in(d, per);
         miss_t = k > 0 ? k - 1u : 0u;
     } else if (seq_ok) {
         miss_t = sd - 1u;
@@ -467,8 +501,13 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     bool bridged = !long_gap && miss > 0u;
 
     /* Learn the period from clean consecutive-seq intervals: their median
-     * (the shortest, as before, is low by the jitter's amplitude). */
-    if (per == 0 && sd == 1u && !long_gap && next) learn_period(n, (uint32_t)d);   /* d <= max_gap_us */
+     * (the shortest, as before, is low by the jitter's amplitude); a learned
+     * one again from 8 in a row that disagree with it (the first 8 at a new
+     * rate: until then a slower sensor's intervals are long gaps). */
+    if (sd == 1u && next) {
+        if (per == 0) { if (!long_gap) learn_period(n, (uint32_t)d); }   /* d <= max_gap_us */
+        else if (n->cfg.period_us == 0) relearn_period(n, d, per);
+    }
     if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;
     advance(n, s, classic, rx);
 

@@ -1226,6 +1226,13 @@ static void period_median(void)
     VT_CHECK(h->period_us == 0u && h->gaps_bridged == 1);
     send(&se, w, 3000u);
     VT_CHECK(h->period_us == 1000u);                       /* the 8th: 1000 x 7, 3000 */
+    /* nor is one beyond the 100 ms of a period still unknown (a long gap) */
+    se = learning_stream(VSR_IMU_RATE, w, 1);
+    for (int k = 0; k < 7; k++) send(&se, w, 1000u);
+    send(&se, w, 100001u);
+    VT_CHECK(h->period_us == 0u && h->gaps_long == 1);
+    send(&se, w, 1000u);
+    VT_CHECK(h->period_us == 1000u);
 }
 
 /* Gaps are the samples really missing: by seq when it is consistent (an
@@ -1385,6 +1392,107 @@ static void period_learning(void)
     se = start_1khz(VSR_IMU_RATE, 0, 0);
     for (int k = 0; k < 20; k++) send(&se, w, 800u);
     VT_CHECK(h->period_us == 1000u && h->gaps_long == 0);
+}
+
+/* A learned period is learned again when the sensor's rate changes: the
+ * first 8 clean intervals at the new rate (each off by a factor of 2 or
+ * more, all within half a period of their median) set it, once
+ * (period_changes). Before the node audit of 2026-12-15 it never was: a
+ * sensor that went from 1 kHz to 100 Hz after learning had every later
+ * sample a long gap, INVALID for good (classic: none integrated), and one
+ * that went from 100 Hz to 1 kHz had its lost samples bridged as none. */
+static void period_relearned(void)
+{
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_vec3 w = exact_rate(0, 0, 10);
+    int bad = 0;
+    for (int kind = 0; kind < 2; kind++) {                 /* classic, FD: 1 kHz, then 100 Hz */
+        vsr_imu_kind kd = kind ? VSR_IMU_DELTA : VSR_IMU_RATE;
+        sensor se = learning_stream(kd, w, 50);
+        if (h->period_us != 1000u) bad++;
+        for (int k = 0; k < 7; k++) send(&se, w, 10000u);
+        if (h->period_us != 1000u || h->gaps_long != 7 || h->period_changes != 0) bad++;
+        send(&se, w, 10000u);                              /* the 8th: relearned */
+        if (h->period_us != 10000u || h->gaps_long != 8 || h->period_changes != 1) bad++;
+        for (int k = 0; k < 20; k++) {
+            send(&se, w, 10000u);
+            if (!LAST.integrated || fabs((double)LAST.dt_s - 0.01) > 1e-9) bad++;
+        }
+        if (LAST.status != VSR_NODE_VALID || h->gaps_long != 8 || h->period_changes != 1 || h->samples_lost != 0) bad++;
+        if (fabs((double)LAST.rate_b.z - (double)w.z) > 1e-6) bad++;   /* FD: dtheta / 10 ms */
+        if (bad) printf("    kind %d: period %lu, gaps_long %lu, changes %lu, status %d\n", kind,
+                        (unsigned long)h->period_us, (unsigned long)h->gaps_long, (unsigned long)h->period_changes, LAST.status);
+    }
+    VT_CHECK(bad == 0);
+
+    /* 100 Hz, then 1 kHz: no long gap on the way; then 2 lost at 1 kHz are bridged as 2 */
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_RATE);
+    reset(&c);
+    sensor se = sensor_make(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 12; k++) send(&se, w, 10000u);
+    VT_CHECK(h->period_us == 10000u);
+    for (int k = 0; k < 8; k++) send(&se, w, 1000u);
+    VT_CHECK(h->period_us == 1000u && h->period_changes == 1 && h->gaps_long == 0);
+    for (int k = 0; k < 2; k++) (void)next_sample(&se, w, 1000u);
+    send(&se, w, 1000u);
+    VT_CHECK(LAST.bridged == 2 && h->gaps_bridged == 1 && h->samples_lost == 2);
+
+    /* An agreeing clean interval starts the eight over; one with a seq
+     * skipped neither counts nor starts over */
+    se = learning_stream(VSR_IMU_RATE, w, 20);
+    for (int k = 0; k < 7; k++) send(&se, w, 3000u);
+    send(&se, w, 1000u);
+    for (int k = 0; k < 7; k++) send(&se, w, 3000u);
+    VT_CHECK(h->period_us == 1000u && h->period_changes == 0);
+    (void)next_sample(&se, w, 3000u);
+    send(&se, w, 3000u);                                   /* 6 ms, one seq missing */
+    VT_CHECK(h->period_us == 1000u && h->period_changes == 0);
+    send(&se, w, 3000u);                                   /* the 8th clean one */
+    VT_CHECK(h->period_us == 3000u && h->period_changes == 1);
+
+    /* Eight that disagree with the period but not with each other's median
+     * (stretched and shortened alike): no change, and a new eight starts */
+    se = learning_stream(VSR_IMU_RATE, w, 20);
+    static const uint32_t mixed[8] = {3000u, 300u, 3000u, 300u, 3000u, 300u, 3000u, 400u};
+    for (int k = 0; k < 8; k++) send(&se, w, mixed[k]);
+    VT_CHECK(h->period_us == 1000u && h->period_changes == 0);
+    for (int k = 0; k < 8; k++) send(&se, w, k % 2 ? 2600u : 3400u);   /* +-13 %: agree with 3000 */
+    VT_CHECK(h->period_us == 3000u && h->period_changes == 1);
+    for (int k = 0; k < 16; k++) send(&se, w, k % 2 ? 5999u : 1501u);   /* just inside a factor of 2 */
+    VT_CHECK(h->period_us == 3000u && h->period_changes == 1);
+    for (int k = 0; k < 8; k++) send(&se, w, 6000u);   /* twice the period: relearned */
+    VT_CHECK(h->period_us == 6000u && h->period_changes == 2);
+    for (int k = 0; k < 8; k++) send(&se, w, 3000u);   /* half of it: relearned */
+    VT_CHECK(h->period_us == 3000u && h->period_changes == 3);
+
+    /* One outlier among the eight, the shortest or the longest, is enough
+     * to keep the period */
+    for (int side = 0; side < 2; side++) {
+        se = learning_stream(VSR_IMU_RATE, w, 20);
+        for (int k = 0; k < 8; k++) send(&se, w, k != 3 ? 3000u : side ? 9000u : 300u);
+        VT_CHECK(h->period_us == 1000u && h->period_changes == 0);
+    }
+
+    /* FD intervals up to 2^32 - 1 us count; a longer one starts over */
+    c = vsr_node_config_default(VSR_IMU_DELTA);
+    reset(&c);
+    se = sensor_make(VSR_IMU_DELTA, 0, 0);
+    for (int k = 0; k < 10; k++) send(&se, w, 1000u);
+    for (int k = 0; k < 7; k++) send(&se, w, 0xFFFFFFFFu);
+    send(&se, w, 0xFFFFFFFFu);
+    VT_CHECK(h->period_us == 0xFFFFFFFFu && h->period_changes == 1);
+    for (int k = 0; k < 7; k++) send(&se, w, 1000u);
+    se.t_us += 1u;
+    send(&se, w, 0xFFFFFFFFu);                             /* 2^32 us: not counted, starts over */
+    send(&se, w, 1000u);
+    VT_CHECK(h->period_us == 0xFFFFFFFFu && h->period_changes == 1);
+    for (int k = 0; k < 7; k++) send(&se, w, 1000u);
+    VT_CHECK(h->period_us == 1000u && h->period_changes == 2);
+
+    /* A configured period is kept: every 10 ms interval stays a long gap */
+    se = start_1khz(VSR_IMU_RATE, 0, 0);
+    for (int k = 0; k < 30; k++) send(&se, w, 10000u);
+    VT_CHECK(h->period_us == 1000u && h->period_changes == 0 && h->gaps_long == 29 && LAST.status == VSR_NODE_INVALID);
 }
 
 /* A classic 1 kHz timeline (period configured; max_gap_us as given, 0 the
@@ -1957,6 +2065,7 @@ void suite_node(void)
     period_median();
     gaps_by_time();
     period_learning();
+    period_relearned();
     resync_run_consistency();
     resync_from_valid();
     resync_after_wrap();

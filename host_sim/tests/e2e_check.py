@@ -76,7 +76,7 @@ def common(name, s, n):
        - int(s["fault.burst_frames"]) + int(s["fault.drop_frames"]))
     for k in ("node.bad_len", "node.wrong_format", "node.bad_counter", "node.err_frames", "node.rtr_frames",
               "node.numeric_faults", "node.att_rejected", "node.queue_overruns", "node.output_overruns",
-              "node.read_errors", "node.samples_invalid"):
+              "node.read_errors", "node.samples_invalid", "node.period_changes"):   # a steady sensor rate
         eq(k, int(n[k]), 0)
 
 

@@ -48,7 +48,15 @@ typedef struct {
                                  median of the first 8 consecutive-seq intervals (the
                                  mean of the 4th and 5th shortest: unbiased under
                                  symmetric jitter, and 3 stretched or shortened
-                                 intervals of the 8 do not move it far) */
+                                 intervals of the 8 do not move it far), and learn it
+                                 again when 8 such intervals in a row are each off it
+                                 by a factor of 2 or more and all within half a period
+                                 of their own median (a sensor whose rate changed:
+                                 period_changes). Until then the intervals of a sensor
+                                 bridge_max + 1.5 or more times slower are long gaps;
+                                 a change by less than 2 is harmless (no gaps, losses
+                                 still bridged by seq), and jitter up to +-33 % never
+                                 relearns. A configured period is never relearned */
     uint16_t bridge_max;      /* gaps of up to this many missing samples (by seq, capped by
                                  the elapsed time: jitter is no gap) are bridged, and up to
                                  this many sensor-invalid ones in a row; default 5 */
@@ -146,6 +154,7 @@ typedef struct {
     uint32_t numeric_faults;   /* non-finite attitude caught and replaced (never expected) */
     uint32_t output_overruns;  /* records dropped because nobody popped them */
     uint32_t period_us;        /* the sample period in use (0 while still learning) */
+    uint32_t period_changes;   /* times a learned period was learned again (config period_us) */
     uint8_t  status;           /* current vsr_node_status */
 } vsr_node_health;
 
