@@ -501,11 +501,12 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     bool bridged = !long_gap && miss > 0u;
 
     /* Learn the period from clean consecutive-seq intervals: their median
-     * (the shortest, as before, is low by the jitter's amplitude); a learned
-     * one again from 8 in a row that disagree with it (the first 8 at a new
-     * rate: until then a slower sensor's intervals are long gaps). */
+     * (the shortest, as before, is low by the jitter's amplitude), long gaps
+     * included (a sensor slower than 10 Hz has nothing else to learn from);
+     * a learned one again from 8 in a row that disagree with it (the first 8
+     * at a new rate: until then a slower sensor's intervals are long gaps). */
     if (sd == 1u && next) {
-        if (per == 0) { if (!long_gap) learn_period(n, (uint32_t)d); }   /* d <= max_gap_us */
+        if (per == 0) { if (d <= 0xFFFFFFFFu) learn_period(n, (uint32_t)d); }
         else if (n->cfg.period_us == 0) relearn_period(n, d, per);
     }
     if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;

@@ -1226,13 +1226,52 @@ static void period_median(void)
     VT_CHECK(h->period_us == 0u && h->gaps_bridged == 1);
     send(&se, w, 3000u);
     VT_CHECK(h->period_us == 1000u);                       /* the 8th: 1000 x 7, 3000 */
-    /* nor is one beyond the 100 ms of a period still unknown (a long gap) */
+    /* one beyond the 100 ms of a period still unknown is a long gap, and
+     * learned from (the 8th: 1000 x 7, 100 001) */
     se = learning_stream(VSR_IMU_RATE, w, 1);
     for (int k = 0; k < 7; k++) send(&se, w, 1000u);
     send(&se, w, 100001u);
-    VT_CHECK(h->period_us == 0u && h->gaps_long == 1);
+    VT_CHECK(h->period_us == 1000u && h->gaps_long == 1);
+    /* FD: one of 2^32 us or more is not (nor a seq skipped); 2^32 - 1 is */
+    vsr_node_config c = vsr_node_config_default(VSR_IMU_DELTA);
+    reset(&c);
+    se = sensor_make(VSR_IMU_DELTA, 0, 0);
     send(&se, w, 1000u);
+    for (int k = 0; k < 7; k++) send(&se, w, 1000u);
+    se.t_us += 1u;
+    send(&se, w, 0xFFFFFFFFu);                             /* 2^32 us */
+    VT_CHECK(h->period_us == 0u);
+    send(&se, w, 0xFFFFFFFFu);
     VT_CHECK(h->period_us == 1000u);
+}
+
+/* A sensor slower than 10 Hz learns its period too: its intervals are long
+ * gaps while the period is unknown (max_gap_us 100 ms), and the first 8 set
+ * it; then it is VALID after healthy_n. Before 2026-12-15 long gaps were
+ * not learned from, so such a sensor stayed INVALID for good (every sample
+ * a long gap; classic: none integrated) unless period_us was configured. */
+static void slow_sensor_learns(void)
+{
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    vsr_vec3 w = exact_rate(0, 0, 10);
+    int bad = 0;
+    for (int kind = 0; kind < 2; kind++) {
+        vsr_node_config c = vsr_node_config_default(kind ? VSR_IMU_DELTA : VSR_IMU_RATE);
+        reset(&c);
+        sensor se = sensor_make(c.can.kind, 0, 0);
+        for (int k = 0; k < 8; k++) { send(&se, w, 200000u); se.rx_us += 199000u; }
+        if (h->period_us != 0u || h->gaps_long != 7) bad++;
+        send(&se, w, 200000u); se.rx_us += 199000u;        /* the 8th interval */
+        if (h->period_us != 200000u || h->gaps_long != 8) bad++;
+        for (int k = 0; k < 20; k++) {
+            send(&se, w, 200000u); se.rx_us += 199000u;
+            if (!LAST.integrated || fabs((double)LAST.dt_s - 0.2) > 2e-8) bad++;   /* an ulp: the carried rounding */
+        }
+        if (LAST.status != VSR_NODE_VALID || h->gaps_long != 8 || h->period_changes != 0) bad++;
+        if (bad) printf("    kind %d: period %lu, gaps_long %lu, status %d\n", kind, (unsigned long)h->period_us,
+                        (unsigned long)h->gaps_long, LAST.status);
+    }
+    VT_CHECK(bad == 0);
 }
 
 /* Gaps are the samples really missing: by seq when it is consistent (an
@@ -2066,6 +2105,7 @@ void suite_node(void)
     gaps_by_time();
     period_learning();
     period_relearned();
+    slow_sensor_learns();
     resync_run_consistency();
     resync_from_valid();
     resync_after_wrap();

@@ -45,7 +45,9 @@ typedef struct {
     vsr_att_recon  recon;     /* rate reconstruction for classic input, default CUBIC */
     vsr_quat q0_nb;           /* attitude at the first sample's time; identity default */
     uint32_t period_us;       /* nominal sample period; 0 (default) = learn it as the
-                                 median of the first 8 consecutive-seq intervals (the
+                                 median of the first 8 consecutive-seq intervals (long
+                                 gaps included, up to 2^32 - 1 us: a sensor slower than
+                                 10 Hz has long gaps only up to its 9th sample; the
                                  mean of the 4th and 5th shortest: unbiased under
                                  symmetric jitter, and 3 stretched or shortened
                                  intervals of the 8 do not move it far), and learn it
