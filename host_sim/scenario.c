@@ -14,6 +14,7 @@ struct vsr_scn {
     vsr_scn_config c;
     uint64_t n, k;
     uint64_t period_us;        /* nominal, for t_{-1} */
+    uint64_t k2, t2_us;        /* rate change: the last sample at rate_hz, and its time (k2 0: none) */
     /* tumble: omega_T,i(t) = sum_j amp[i][j] sin(w[i][j] t + ph[i][j]) */
     int terms;
     double amp[3][MAX_TERMS], w[3][MAX_TERMS], ph[3][MAX_TERMS];
@@ -271,7 +272,8 @@ static vsr_dquat replay_truth(const vsr_scn *s, size_t i, int *ok)
 
 static uint64_t t_us_of(const vsr_scn *s, uint64_t k)
 {
-    return (uint64_t)llround((double)k * 1e6 / s->c.rate_hz);
+    if (s->k2 == 0 || k <= s->k2) return (uint64_t)llround((double)k * 1e6 / s->c.rate_hz);
+    return s->t2_us + (uint64_t)llround((double)(k - s->k2) * 1e6 / s->c.rate2_hz);
 }
 
 vsr_scn *vsr_scn_open(const vsr_scn_config *c, char *err, size_t errlen)
@@ -281,6 +283,11 @@ vsr_scn *vsr_scn_open(const vsr_scn_config *c, char *err, size_t errlen)
     s->c = *c;
     s->c.q0 = vsr_dq_normalize(c->q0);
     if (c->kind == VSR_SCN_REPLAY) {
+        if (c->rate2_hz < 0.0 || !(c->rate2_hz <= 0.0)) {
+            snprintf(err, errlen, "a rate change is for synthetic scenarios (a replay has the file's times)");
+            vsr_scn_close(s);
+            return NULL;
+        }
         if (replay_load(s, err, errlen) != 0) { vsr_scn_close(s); return NULL; }
         s->n = s->rows;
         double t0 = s->col[C_T];
@@ -298,6 +305,17 @@ vsr_scn *vsr_scn_open(const vsr_scn_config *c, char *err, size_t errlen)
     s->n = (uint64_t)llround(c->duration_s * c->rate_hz);
     s->period_us = t_us_of(s, 1);
     if (s->period_us == 0) { snprintf(err, errlen, "rate above 1 MHz"); vsr_scn_close(s); return NULL; }
+    if (c->rate2_hz < 0.0 || !(c->rate2_hz <= 0.0)) {   /* anything but 0 (NaN too) */
+        if (!(c->rate2_hz > 0.0 && c->rate2_hz <= 1e6 && c->rate2_at_s > 0.0 && c->rate2_at_s < c->duration_s)) {
+            snprintf(err, errlen, "rate change: rate2 must be in (0, 1 MHz] and its time inside the duration");
+            vsr_scn_close(s);
+            return NULL;
+        }
+        s->k2 = (uint64_t)llround(c->rate2_at_s * c->rate_hz);
+        if (s->k2 == 0) s->k2 = 1;
+        s->t2_us = t_us_of(s, s->k2);
+        s->n = s->k2 + 1u + (uint64_t)llround((c->duration_s - (double)s->t2_us * 1e-6) * c->rate2_hz);
+    }
     if (has_tumble(s)) {
         vsr_rng r;
         vsr_rng_seed(&r, c->seed ^ 0x7475626d626c65ULL);

@@ -13,7 +13,10 @@
  *
  * Sample k (k = 0 .. n-1) is taken at t_k = round(k 1e6 / rate) us after the
  * start (integer microseconds, so the wire timestamps are exact); its
- * increments cover (t_{k-1}, t_k], with t_{-1} = -round(1e6 / rate) us.
+ * increments cover (t_{k-1}, t_k], with t_{-1} = -round(1e6 / rate) us. A
+ * rate change (rate2_hz > 0) keeps that up to sample k2 = round(rate2_at_s
+ * rate), then t_k = t_k2 + round((k - k2) 1e6 / rate2): a sensor whose output
+ * rate is reconfigured while it runs (seq stays consecutive).
  *
  * Replay reads a recorded IMU CSV (header names, see scenario.c): time,
  * gyro, accel, optional mag, optional truth quaternion (IMU -> ENU, converted
@@ -42,6 +45,8 @@ typedef struct {
     vsr_scn_kind kind;
     double duration_s;        /* <= 0: replay uses the whole file */
     double rate_hz;           /* sample rate of synthetic scenarios */
+    double rate2_hz;          /* > 0: the rate from rate2_at_s on (0 < rate2_at_s < duration_s) */
+    double rate2_at_s;
     vsr_dquat q0;             /* constant offset q_n,a (unit) */
     double cone_half_angle;   /* alpha, rad */
     double cone_freq_hz;      /* coning frequency Omega / 2 pi */

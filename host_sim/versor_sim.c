@@ -26,6 +26,8 @@ static const char usage[] =
 "                       scenario file (key = value lines, keys as these long options)\n"
 "  --duration S         seconds of samples (replay: 0 = the whole file)   [10]\n"
 "  --rate HZ            sample rate of synthetic scenarios                 [1000]\n"
+"  --rate-change S,HZ   from S seconds on, HZ instead (seq stays consecutive: a sensor\n"
+"                       whose output rate is reconfigured while it runs)\n"
 "  --fast               no real-time pacing: send as fast as the socket takes\n"
 "  --max-rate SPS       with --fast: at most SPS samples per wall second\n"
 "  --fd                 CAN FD (one 48-byte IMU_SAMPLE_FD frame a sample: delta-angles)\n"
@@ -184,6 +186,11 @@ static void apply(sim_opts *o, const char *key, const char *val, int depth)
     }
     else if (strcmp(key, "duration") == 0) o->scn.duration_s = num(key, val);
     else if (strcmp(key, "rate") == 0) o->scn.rate_hz = num(key, val);
+    else if (strcmp(key, "rate-change") == 0) {
+        vec(key, val, v, 2);
+        o->scn.rate2_at_s = v[0];
+        o->scn.rate2_hz = v[1];
+    }
     else if (strcmp(key, "fast") == 0) o->fast = (int)num(key, val);
     else if (strcmp(key, "max-rate") == 0) o->max_rate = num(key, val);
     else if (strcmp(key, "fd") == 0) o->fd = (int)num(key, val);

@@ -44,6 +44,11 @@ run acc_fd      "--scenario coning --duration 10 --fast --seed 12 --fd" ""
 # 1b. Replay of the recorded BROAD trial (real IMU, optical truth), CAN FD.
 run replay_fd "--scenario replay --replay /work/shared/data/broad/01_undisturbed_slow_rotation_A.csv --duration 60 --fast --fd" ""
 
+# 1c. A sensor whose output rate drops from 1 kHz to 100 Hz after 2 s (seq
+#     consecutive), classic and FD: the node learns its period again (node.h).
+run rate_change_classic "--scenario coning --duration 4 --fast --seed 13 --rate-change 2,100" ""
+run rate_change_fd      "--scenario coning --duration 4 --fast --seed 14 --rate-change 2,100 --fd" ""
+
 # 2. Each fault alone, then all together, on both encodings.
 [ "$mode" = quick ] && dur=2 || dur=4
 seed=100

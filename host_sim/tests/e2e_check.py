@@ -56,8 +56,9 @@ def case_files(name):
     return load(s), load(n)
 
 
-def common(name, s, n):
-    """Transport and accounting identities every run must satisfy."""
+def common(name, s, n, period_changes=0):
+    """Transport and accounting identities every run must satisfy (and the
+    period learned once: the sensor's rate is steady unless the case says)."""
     eq = lambda what, a, b: check(name, what, a == b, f"({a} != {b})")
     eq("sim exit status", s.get("sim.rc"), "0")
     eq("node exit status", n.get("node.rc"), "0")
@@ -76,8 +77,9 @@ def common(name, s, n):
        - int(s["fault.burst_frames"]) + int(s["fault.drop_frames"]))
     for k in ("node.bad_len", "node.wrong_format", "node.bad_counter", "node.err_frames", "node.rtr_frames",
               "node.numeric_faults", "node.att_rejected", "node.queue_overruns", "node.output_overruns",
-              "node.read_errors", "node.samples_invalid", "node.period_changes"):   # a steady sensor rate
+              "node.read_errors", "node.samples_invalid"):
         eq(k, int(n[k]), 0)
+    eq("node.period_changes", int(n["node.period_changes"]), period_changes)
 
 
 def faults(name, s, n):
@@ -163,6 +165,39 @@ def accuracy(name, s, n, classic):
                  f" prediction missed by {miss:.2g}; live = offline node to {off:.2g}")
 
 
+def rate_change(name, s, n, classic):
+    """1 kHz for 2 s, then 100 Hz: 8 intervals at the new rate are long gaps
+    (10 periods, beyond bridge_max + 1.5), then the period is learned again
+    and every later sample is integrated; nothing is lost."""
+    eq = lambda what, a, b: check(name, what, a == b, f"({a} != {b})")
+    samples = int(s["sim.samples"])
+    eq("every sample received and used", int(n["node.samples_ok"]), samples)
+    eq("no sample lost", int(n["node.samples_lost"]), 0)
+    eq("last seq", n["node.last_seq"], s["truth.last_seq"])
+    eq("period learned again: 10 000 us", int(n["node.period_us"]), 10000)
+    eq("the 8 intervals before that were long gaps", int(n["node.gaps_long"]), 8)
+    eq("no gap bridged", int(n["node.gaps_bridged"]), 0)
+    q_node = quat(n, "node.q_last")
+    off = angle(quat(s, "ref.q_offline_node_last"), q_node)
+    check(name, "live node = library on the same frames offline", off <= 1e-6, f"({off:.3g} rad)")
+    e_node = errvec(quat(s, "truth.q_last"), q_node)
+    err = norm(e_node)
+    extra = ""
+    if not classic:
+        # Each FD delta-angle covers its own interval, so across a long gap only
+        # the restart's coning term is lost: at most (1/12) |dtheta|^2 per gap,
+        # |dtheta| <= Omega sin(alpha) h for the default cone (scenario.c: 1 deg,
+        # 10.0123 Hz) at h = 10 ms. The rest is the algorithm's own error.
+        bound = 8 * (2 * math.pi * 10.0123 * math.sin(math.radians(1.0)) * 0.01) ** 2 / 12
+        impl = norm([a - b for a, b in zip(e_node, vec(s, "ref.e_wire"))])
+        check(name, f"FD: within 8 coning terms ({bound:.2g} rad) of the algorithm's double result",
+              impl <= bound, f"({impl:.3g} rad)")
+        extra = f", {impl:.3g} off the algorithm's double result (8 restarts' coning terms, bound {bound:.2g})"
+    lines.append(f"{name:24s} {samples} samples (1 kHz, then 100 Hz): period {n['node.period_us']} us after"
+                 f" {n['node.period_changes']} change, long gaps {n['node.gaps_long']}; error vs truth {err:.3g} rad"
+                 f"{' (classic: the 8 long gaps are not integrated across)' if classic else extra}; live = offline node to {off:.2g}")
+
+
 def throughput(name, s, n):
     rate_sim, rate_node = num(s, "sim.samples_per_s"), num(n, "node.samples_per_s")
     lines.append(f"{name:24s} sim {rate_sim:.0f} samples/s, node {rate_node:.0f} samples/s over {n['node.busy_s']} s,"
@@ -177,6 +212,12 @@ for name, classic in (("acc_classic", True), ("acc_fd", False)):
     if s:
         common(name, s, n)
         accuracy(name, s, n, classic)
+
+for name, classic in (("rate_change_classic", True), ("rate_change_fd", False)):
+    s, n = case_files(name)
+    if s:
+        common(name, s, n, period_changes=1)
+        rate_change(name, s, n, classic)
 
 s, n = case_files("replay_fd")
 if s:

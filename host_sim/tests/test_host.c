@@ -24,20 +24,26 @@ static vsr_dvec3 fspec(vsr_dquat q_nb) { return vsr_dq_rotate_inv(q_nb, vsr_dv(0
 /* Integrates the scenario's analytic omega_b(t) with RK4 at 1/32 of the
  * sample interval, independently of the scenario's own generator, and
  * compares q, dtheta (Gauss-Legendre of omega) and dv (Simpson of f_b on the
- * test's own q) at every sample. */
-static void check_truth(vsr_scn_kind kind, double duration, double rate, double tol_q)
+ * test's own q) at every sample; with rate2 > 0 the rate changes to rate2 at
+ * at_s (scenario.h: sample k2 = round(at_s rate) is the last at rate). */
+static void check_truth_rates(vsr_scn_kind kind, double duration, double rate, double rate2, double at_s, double tol_q)
 {
     vsr_scn_config c;
     vsr_scn_config_default(&c);
     c.kind = kind;
     c.duration_s = duration;
     c.rate_hz = rate;
+    c.rate2_hz = rate2;
+    c.rate2_at_s = at_s;
     c.tumble_rms = 1.5;
     c.tumble_fmax_hz = 2.0;
     char err[256];
     vsr_scn *s = vsr_scn_open(&c, err, sizeof err);
     if (!VT_CHECK(s != NULL)) { printf("    %s\n", err); return; }
-    VT_CHECK(vsr_scn_count(s) == (uint64_t)llround(duration * rate));
+    uint64_t k2 = rate2 > 0.0 ? (uint64_t)llround(at_s * rate) : UINT64_MAX;
+    uint64_t t2_us = rate2 > 0.0 ? (uint64_t)llround((double)k2 * 1e6 / rate) : 0;
+    VT_CHECK(vsr_scn_count(s) == (rate2 > 0.0 ? k2 + 1u + (uint64_t)llround((duration - (double)t2_us * 1e-6) * rate2)
+                                              : (uint64_t)llround(duration * rate)));
     vsr_dquat q;
     VT_CHECK(vsr_scn_q_first(s, &q));
     double max_q = 0.0, max_dth = 0.0, max_dv = 0.0, max_w = 0.0, max_f = 0.0, max_mag = 0.0;
@@ -45,7 +51,9 @@ static void check_truth(vsr_scn_kind kind, double duration, double rate, double 
     uint64_t prev_us = 0;
     vsr_scn_sample o;
     while (vsr_scn_next(s, &o)) {
-        if (o.t_us != (uint64_t)llround((double)o.k * 1e6 / rate)) bad_time++;
+        uint64_t want_us = o.k <= k2 ? (uint64_t)llround((double)o.k * 1e6 / rate)
+                                     : t2_us + (uint64_t)llround((double)(o.k - k2) * 1e6 / rate2);
+        if (o.t_us != want_us) bad_time++;
         double a = o.t - o.dt, b = o.t;
         if (!first && fabs(o.dt - (double)(o.t_us - prev_us) * 1e-6) > 1e-12) bad_time++;
         prev_us = o.t_us;
@@ -98,14 +106,39 @@ static void check_truth(vsr_scn_kind kind, double duration, double rate, double 
         if (fabs(vsr_dq_dot(o.q_nb, o.q_nb) - 1.0) > 1e-14) bad_time++;
     }
     VT_CHECK(bad_time == 0);
-    printf("  %-8s q %.3g rad, dtheta %.3g rad, dv %.3g m/s\n", vsr_scn_kind_name(kind), max_q, max_dth, max_dv);
+    printf("  %-8s q %.3g rad, dtheta %.3g rad, dv %.3g m/s%s\n", vsr_scn_kind_name(kind), max_q, max_dth, max_dv,
+           rate2 > 0.0 ? " (rate change)" : "");
     VT_LE(max_q, tol_q);
     VT_LE(max_dth, 1e-13);
-    VT_LE(max_dv, 1e-11);
+    VT_LE(max_dv, rate2 > 0.0 ? 1e-10 : 1e-11);            /* the check's own Simpson error: 10 ms intervals */
     VT_LE(max_w, 1e-15);
     VT_LE(max_f, 1e-12);
     VT_LE(max_mag, 1e-11);
     vsr_scn_close(s);
+}
+
+static void check_truth(vsr_scn_kind kind, double duration, double rate, double tol_q)
+{
+    check_truth_rates(kind, duration, rate, 0.0, 0.0, tol_q);
+}
+
+/* A rate change: the times follow it, the increments and the truth hold
+ * across it; a bad change is refused, with the reason. */
+static void check_rate_change(void)
+{
+    check_truth_rates(VSR_SCN_CONING, 2.0, 1000.0, 100.0, 1.0, 1e-9);
+    check_truth_rates(VSR_SCN_MIXED, 2.0, 100.0, 1000.0, 0.5, 1e-9);
+    vsr_scn_config c;
+    vsr_scn_config_default(&c);
+    c.duration_s = 2.0;
+    static const double bad[4][2] = { { 100.0, 2.0 }, { 100.0, 0.0 }, { -1.0, 1.0 }, { 2e6, 1.0 } };
+    char err[256];
+    for (int i = 0; i < 4; i++) {
+        c.rate2_hz = bad[i][0];
+        c.rate2_at_s = bad[i][1];
+        err[0] = '\0';
+        VT_CHECK(vsr_scn_open(&c, err, sizeof err) == NULL && strstr(err, "rate change") != NULL);
+    }
 }
 
 /* Independent closed forms: the cone keeps a constant angle alpha from q0,
@@ -585,6 +618,7 @@ int main(void)
     check_truth(VSR_SCN_TUMBLE, 5.0, 1000.0, 1e-9);
     check_truth(VSR_SCN_MIXED, 3.0, 1000.0, 1e-9);
     check_truth(VSR_SCN_CONING, 1.0, 285.714, 1e-8);
+    check_rate_change();
     check_closed_forms();
     vt_suite = "replay";
     check_replay();
