@@ -197,15 +197,19 @@ static void learn_period(vsr_node *n, uint32_t d)
     }
 }
 
-/* A clean interval d (consecutive seqs, nothing in between) while the
- * learned period per is in use: one off by a factor of 2 or more is
- * relearning evidence (a rate change below that is harmless: such
- * intervals are no gaps, and lost samples are still bridged by seq); any
- * other starts the count over. Jitter of up to +-33 % about the true period
- * never relearns: the learned median is then above 2/3 of it. */
-static void relearn_period(vsr_node *n, uint64_t d, uint32_t per)
+/* A clean interval d (consecutive seqs, nothing in between) with the
+ * period learned, not configured: while it is unknown (per 0) every one up
+ * to 2^32 - 1 us is learned from, long gaps included (a sensor slower than
+ * 10 Hz has nothing else); once learned, one off by a factor of 2 or more
+ * is relearning evidence (a rate change below that is harmless: such
+ * intervals are no gaps, and lost samples are still bridged by seq), and
+ * any other starts the count over. Jitter of up to +-33 % about the true
+ * period never relearns: the learned median is then above 2/3 of it. Out
+ * of line: the caller's test keeps the steady stream off this path. */
+VSR_NOINLINE static void learn_interval(vsr_node *n, uint64_t d, uint32_t per)
 {
-    if (d > 0xFFFFFFFFu || !rate_changed(d, per)) n->learn_n = 0;
+    if (per == 0) { if (d <= 0xFFFFFFFFu) learn_period(n, (uint32_t)d); }
+    else if (d > 0xFFFFFFFFu || !rate_changed(d, per)) n->learn_n = 0;
     else learn_period(n, (uint32_t)d);
 }
 
@@ -501,14 +505,13 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     bool bridged = !long_gap && miss > 0u;
 
     /* Learn the period from clean consecutive-seq intervals: their median
-     * (the shortest, as before, is low by the jitter's amplitude), long gaps
-     * included (a sensor slower than 10 Hz has nothing else to learn from);
-     * a learned one again from 8 in a row that disagree with it (the first 8
-     * at a new rate: until then a slower sensor's intervals are long gaps). */
-    if (sd == 1u && next) {
-        if (per == 0) { if (d <= 0xFFFFFFFFu) learn_period(n, (uint32_t)d); }
-        else if (n->cfg.period_us == 0) relearn_period(n, d, per);
-    }
+     * (the shortest, as before, is low by the jitter's amplitude); a learned
+     * one again from 8 in a row that disagree with it (the first 8 at a new
+     * rate: until then a slower sensor's intervals are long gaps). A steady
+     * stream, d in (per / 2, 1.5 per] with no count to start over, skips the
+     * call: rate_changed takes none of those (per 0: none is steady). */
+    bool steady = d - ((uint64_t)(per / 2u) + 1u) < per && n->learn_n == 0;
+    if (sd == 1u && next && !steady && n->cfg.period_us == 0) learn_interval(n, d, per);
     if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;
     advance(n, s, classic, rx);
 

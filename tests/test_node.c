@@ -1483,6 +1483,11 @@ static void period_relearned(void)
     send(&se, w, 1000u);
     for (int k = 0; k < 7; k++) send(&se, w, 3000u);
     VT_CHECK(h->period_us == 1000u && h->period_changes == 0);
+    se = learning_stream(VSR_IMU_RATE, w, 20);             /* the same after a count of 1 */
+    send(&se, w, 3000u);
+    send(&se, w, 1000u);
+    for (int k = 0; k < 7; k++) send(&se, w, 3000u);
+    VT_CHECK(h->period_us == 1000u && h->period_changes == 0);
     (void)next_sample(&se, w, 3000u);
     send(&se, w, 3000u);                                   /* 6 ms, one seq missing */
     VT_CHECK(h->period_us == 1000u && h->period_changes == 0);
@@ -1527,6 +1532,15 @@ static void period_relearned(void)
     VT_CHECK(h->period_us == 0xFFFFFFFFu && h->period_changes == 1);
     for (int k = 0; k < 7; k++) send(&se, w, 1000u);
     VT_CHECK(h->period_us == 1000u && h->period_changes == 2);
+
+    /* The smallest periods: 1 us, then 2 us (twice it) */
+    c = vsr_node_config_default(VSR_IMU_DELTA);
+    reset(&c);
+    se = sensor_make(VSR_IMU_DELTA, 0, 0);
+    for (int k = 0; k < 9; k++) send(&se, w, 1u);
+    VT_CHECK(h->period_us == 1u);
+    for (int k = 0; k < 8; k++) send(&se, w, 2u);
+    VT_CHECK(h->period_us == 2u && h->period_changes == 1);
 
     /* A configured period is kept: every 10 ms interval stays a long gap */
     se = start_1khz(VSR_IMU_RATE, 0, 0);
