@@ -115,8 +115,9 @@ for bus in ("classic", "fd"):
     eq("samples lost", lost, 0)
     eq("samples ok + lost = samples sent", g(n, "node.samples_ok") + lost, g(s, "sim.samples"))
     eq("records = samples ok", g(n, "node.records"), g(n, "node.samples_ok"))
+    # the flood's replays and garbage never make the node learn its period again
     for k in ("node.numeric_faults", "node.att_rejected", "node.samples_invalid", "node.queue_overruns",
-              "node.output_overruns", "node.read_errors"):
+              "node.output_overruns", "node.read_errors", "node.period_changes"):
         eq(k, g(n, k), 0)
     eq("last seq", n.get("node.last_seq"), s.get("truth.last_seq"))
     # published attitude: finite, unit, one line per record
