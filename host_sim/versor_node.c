@@ -57,6 +57,7 @@ typedef struct {
     uint64_t socket_frames;     /* frames read from the socket */
     uint64_t kernel_drops;      /* SO_RXQ_OVFL: the socket's cumulative drop count */
     uint64_t records;           /* output records */
+    uint32_t first_seq;         /* the first record's seq (the node's books start there) */
     uint64_t lat_n, lat_sum_us, lat_worst_us;
     uint64_t logic_ns;          /* time inside the library (push/poll/pop) */
     uint64_t att_pub_fail, imu_pub_fail, health_pub;
@@ -159,7 +160,7 @@ static void output_record(node_ctx *x)
     vsr_node_output out;
     if (!vsr_node_pop_output(x->node, &out)) return;
     node_stats *st = &x->st;
-    st->records++;
+    if (st->records++ == 0) st->first_seq = out.seq;
     st->last_out_ns = mono_ns();
     float q[4] = { out.q_nb.w, out.q_nb.x, out.q_nb.y, out.q_nb.z };
     float w[3] = { out.rate_b.x, out.rate_b.y, out.rate_b.z };
@@ -404,6 +405,7 @@ int main(int argc, char **argv)
            (unsigned long long)stp->health_pub);
     const vsr_node_output *last = vsr_node_latest(&node);
     if (last) {
+        printf("node.first_seq=%u\n", stp->first_seq);
         printf("node.last_seq=%u\nnode.last_time_us=%llu\nnode.q_last=%.9g,%.9g,%.9g,%.9g\nnode.status=%s\n", last->seq,
                (unsigned long long)last->sample_time_us, last->q_nb.w, last->q_nb.x, last->q_nb.y, last->q_nb.z,
                vsr_node_status_name((vsr_node_status)last->status));

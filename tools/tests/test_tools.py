@@ -34,7 +34,8 @@ LCM traffic stays there, then checks:
   - sim-summary --check's samples account: sent = ok + invalid + lost (a
     repeat is no sample sent; a time_backwards may be one with a new seq;
     the seqs a resync onto old samples made the node count twice come off;
-    the seqs sent before the first the node received are lost);
+    the seqs sent before the first the node received are lost, counted from
+    node.first_seq when node.out has it, not from a late recorder's log);
   - logs cut short (in the sync word, the header, the channel name, the
     data, at an event boundary) and damaged in the middle (garbage, half an
     event, zeros at the end, a channel name that is not UTF-8): every tool
@@ -790,8 +791,9 @@ def test_sample_account(workdir):
           and "samples sent = ok + invalid + lost," in text and "lost-in-kernel" not in text, text[-900:])
 
 
-def write_books(simdir, sent, books):
-    """sim.out with sent samples and node.out with the node's sample counters books (the rest 0)."""
+def write_books(simdir, sent, books, first_seq=None):
+    """sim.out with sent samples and node.out with the node's sample counters books (the rest 0),
+    and node.first_seq when given."""
     with open(os.path.join(simdir, "sim.out"), "w") as f:
         f.write("sim.samples=%d\n" % sent)
     with open(os.path.join(simdir, "node.out"), "w") as f:
@@ -800,6 +802,8 @@ def write_books(simdir, sent, books):
         books["samples_in"] = sum(books[k] for k in ("samples_ok", "samples_invalid", "dup_samples",
                                                      "time_backwards"))
         f.write("".join("node.%s=%d\n" % kv for kv in books.items()))
+        if first_seq is not None:
+            f.write("node.first_seq=%d\n" % first_seq)
 
 
 def write_records_log(path, sent, records):
@@ -881,6 +885,26 @@ def test_lost_before_first(workdir):
               % (what, lost, before),
               "lost %d (%d before the first seq the node received), " % (lost, before) in r.stdout
               and ("%d seqs counted twice" % twice in r.stdout) == bool(twice), r.stdout[:600])
+
+
+def test_first_seq_from_node(workdir):
+    print("sim-summary: the node's own first seq (node.first_seq) decides the seqs lost before it")
+    t0 = 5000000
+    # the node took seqs 3..69 of 70 (ok 67); the recorder started late and has its records from 10 on
+    records = [(k, t0 + 1000 * k) for k in range(10, 70)]
+    for n, (what, first, good) in enumerate((("node.first_seq 3: the account closes", 3, True),
+                                             ("no node.first_seq: the log's first record, 10, over-counts", None, False))):
+        simdir = os.path.join(workdir, "first-seq-%d-sim" % n)
+        os.makedirs(simdir, exist_ok=True)
+        write_records_log(os.path.join(simdir, "run.lcmlog"), 70, records)
+        write_books(simdir, 70, dict(samples_ok=67), first_seq=first)
+        r = tool("sim-summary", "--dir", simdir, "--check")
+        line = [x for x in r.stdout.splitlines() if "samples sent (" in x]
+        want = 3 if first is not None else 10
+        check("%s: sim-summary's samples check %s" % (what, "passes" if good else "fails"),
+              len(line) == 1 and line[0].startswith("  ok   " if good else "  FAIL ")
+              and " + the %d sent before the first seq the node received" % want in line[0],
+              "%s" % (line or r.stdout[-400:]))
 
 
 def write_pairs_log(path, n):
@@ -1125,6 +1149,7 @@ def main():
     test_sample_account(args.workdir)
     test_resync_recount(args.workdir)
     test_lost_before_first(args.workdir)
+    test_first_seq_from_node(args.workdir)
     test_cut_short(args.workdir)
     test_lcm_spy(tel, args.workdir)
     print("%d passed, %d failed" % (passed, failed))
