@@ -270,6 +270,12 @@ static vsr_dquat replay_truth(const vsr_scn *s, size_t i, int *ok)
 
 /* ---- open / next */
 
+/* A rate change is asked for: rate2_hz anything but 0 (NaN too). */
+static int rate_change_set(const vsr_scn_config *c)
+{
+    return c->rate2_hz < 0.0 || !(c->rate2_hz <= 0.0);
+}
+
 static uint64_t t_us_of(const vsr_scn *s, uint64_t k)
 {
     if (s->k2 == 0 || k <= s->k2) return (uint64_t)llround((double)k * 1e6 / s->c.rate_hz);
@@ -283,7 +289,7 @@ vsr_scn *vsr_scn_open(const vsr_scn_config *c, char *err, size_t errlen)
     s->c = *c;
     s->c.q0 = vsr_dq_normalize(c->q0);
     if (c->kind == VSR_SCN_REPLAY) {
-        if (c->rate2_hz < 0.0 || !(c->rate2_hz <= 0.0)) {
+        if (rate_change_set(c)) {
             snprintf(err, errlen, "a rate change is for synthetic scenarios (a replay has the file's times)");
             vsr_scn_close(s);
             return NULL;
@@ -305,7 +311,7 @@ vsr_scn *vsr_scn_open(const vsr_scn_config *c, char *err, size_t errlen)
     s->n = (uint64_t)llround(c->duration_s * c->rate_hz);
     s->period_us = t_us_of(s, 1);
     if (s->period_us == 0) { snprintf(err, errlen, "rate above 1 MHz"); vsr_scn_close(s); return NULL; }
-    if (c->rate2_hz < 0.0 || !(c->rate2_hz <= 0.0)) {   /* anything but 0 (NaN too) */
+    if (rate_change_set(c)) {
         if (!(c->rate2_hz > 0.0 && c->rate2_hz <= 1e6 && c->rate2_at_s > 0.0 && c->rate2_at_s < c->duration_s)) {
             snprintf(err, errlen, "rate change: rate2 must be in (0, 1 MHz] and its time inside the duration");
             vsr_scn_close(s);

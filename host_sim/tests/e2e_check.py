@@ -132,6 +132,21 @@ def vec(d, k):
     return [float(x) for x in d[k].split(",")]
 
 
+def delivered(name, s, n):
+    """Every sample the simulator sent was used, none lost, the last one last."""
+    eq = lambda what, a, b: check(name, what, a == b, f"({a} != {b})")
+    eq("every sample received and used", int(n["node.samples_ok"]), int(s["sim.samples"]))
+    eq("no sample lost", int(n["node.samples_lost"]), 0)
+    eq("last seq", n["node.last_seq"], s["truth.last_seq"])
+
+
+def live_offline(name, s, q_node):
+    """The live node's last attitude against the library fed the same frames offline; the angle."""
+    off = angle(quat(s, "ref.q_offline_node_last"), q_node)
+    check(name, "live node = library on the same frames offline", off <= 1e-6, f"({off:.3g} rad)")
+    return off
+
+
 def accuracy(name, s, n, classic):
     """The node's error against truth must be what the library makes of this
     input: (1) the live node equals the library fed the same frames offline;
@@ -141,20 +156,17 @@ def accuracy(name, s, n, classic):
     float implementation bound of the algorithm's own double result."""
     samples = int(s["sim.samples"])
     eq = lambda what, a, b: check(name, what, a == b, f"({a} != {b})")
-    eq("every sample received and used", int(n["node.samples_ok"]), samples)
+    delivered(name, s, n)
     eq("records", int(n["node.records"]), samples)
-    eq("no sample lost", int(n["node.samples_lost"]), 0)
     eq("no frame rejected", int(n["node.frames_rejected"]), 0)
-    eq("last seq", n["node.last_seq"], s["truth.last_seq"])
     q_true, q_node = quat(s, "truth.q_last"), quat(n, "node.q_last")
     e_node = errvec(q_true, q_node)
     err = norm(e_node)
-    off = angle(quat(s, "ref.q_offline_node_last"), q_node)
     e_w, e_i, e_l = vec(s, "ref.e_wire"), vec(s, "ref.e_ideal"), vec(s, "ref.e_lib_ideal")
     pred = [l + w - i for l, w, i in zip(e_l, e_w, e_i)]
     miss = norm([a - b for a, b in zip(e_node, pred)])
     quant = norm([w - i for w, i in zip(e_w, e_i)])
-    check(name, "live node = library on the same frames offline", off <= 1e-6, f"({off:.3g} rad)")
+    off = live_offline(name, s, q_node)
     check(name, "error = library's on unquantised input + quantisation effect", miss <= 1e-6,
           f"(|e_node - prediction| = {miss:.3g} rad)")
     if not classic:
@@ -171,15 +183,12 @@ def rate_change(name, s, n, classic):
     and every later sample is integrated; nothing is lost."""
     eq = lambda what, a, b: check(name, what, a == b, f"({a} != {b})")
     samples = int(s["sim.samples"])
-    eq("every sample received and used", int(n["node.samples_ok"]), samples)
-    eq("no sample lost", int(n["node.samples_lost"]), 0)
-    eq("last seq", n["node.last_seq"], s["truth.last_seq"])
+    delivered(name, s, n)
     eq("period learned again: 10 000 us", int(n["node.period_us"]), 10000)
     eq("the 8 intervals before that were long gaps", int(n["node.gaps_long"]), 8)
     eq("no gap bridged", int(n["node.gaps_bridged"]), 0)
     q_node = quat(n, "node.q_last")
-    off = angle(quat(s, "ref.q_offline_node_last"), q_node)
-    check(name, "live node = library on the same frames offline", off <= 1e-6, f"({off:.3g} rad)")
+    off = live_offline(name, s, q_node)
     e_node = errvec(quat(s, "truth.q_last"), q_node)
     err = norm(e_node)
     extra = ""

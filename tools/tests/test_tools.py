@@ -780,10 +780,9 @@ def test_sample_account(workdir):
         os.makedirs(simdir, exist_ok=True)
         write_pairs_log(os.path.join(simdir, "run.lcmlog"), 3)
         write_books(simdir, sent, books)
-        r = tool("sim-summary", "--dir", simdir, "--check")
-        line = [x for x in r.stdout.splitlines() if "samples sent (" in x]
+        r, line = samples_check(simdir)
         check("%s: sim-summary's samples check %s" % (what, "passes" if good else "fails"),
-              len(line) == 1 and line[0].startswith("  ok   " if good else "  FAIL "), "%s" % (line or r.stdout[-400:]))
+              verdict(line, good), "%s" % (line or r.stdout[-400:]))
     r = tool("sim-summary", "--help")
     text = " ".join(r.stdout.split())
     check("sim-summary --help: frames sent = received + kernel drops; samples sent = ok + invalid + lost",
@@ -806,13 +805,31 @@ def write_books(simdir, sent, books, first_seq=None):
             f.write("node.first_seq=%d\n" % first_seq)
 
 
+T0_US = 5000000   # the sender's timeline in these logs: seq k at T0_US + 1000 k
+
+
+def on_timeline(ks):
+    """Attitude records (seq, sample_time_us) of seqs ks on the sender's timeline."""
+    return [(k, T0_US + 1000 * k) for k in ks]
+
+
+def samples_check(simdir):
+    """sim-summary --check on simdir: the run, and its samples-account line(s)."""
+    r = tool("sim-summary", "--dir", simdir, "--check")
+    return r, [x for x in r.stdout.splitlines() if "samples sent (" in x]
+
+
+def verdict(line, good):
+    """One samples-account line, which passes (good) or fails."""
+    return len(line) == 1 and line[0].startswith("  ok   " if good else "  FAIL ")
+
+
 def write_records_log(path, sent, records):
-    """A real log of the truth of seqs 0..sent-1 (1 kHz from t0 5 s) and the node's attitude records,
-    (seq, sample_time_us) in the node's order."""
-    t0 = 5000000
+    """A real log of the truth of seqs 0..sent-1 (on the sender's timeline) and the node's attitude
+    records, (seq, sample_time_us) in the node's order."""
     log = V.lcm.EventLog(path, "w", overwrite=True)
     ts = 0
-    for ch, m in ([(V.CH_TRUTH, _truth(k, t0 + 1000 * k, (1, 0, 0, 0))) for k in range(sent)]
+    for ch, m in ([(V.CH_TRUTH, _truth(k, T0_US + 1000 * k, (1, 0, 0, 0))) for k in range(sent)]
                   + [(V.CH_ATTITUDE, _att(k, t, (1, 0, 0, 0))) for k, t in records]):
         ts += 1000
         log.write_event(ts, ch, m.encode())
@@ -821,16 +838,14 @@ def write_records_log(path, sent, records):
 
 def test_resync_recount(workdir):
     print("sim-summary --check: a resync onto old samples makes the node count seqs twice; they come off")
-    t0 = 5000000
-    at = lambda ks: [(k, t0 + 1000 * k) for k in ks]  # noqa: E731  records on the sender's timeline
     # The real node's records and counters (libversor, both encodings; tests/test_node.c
     # quiet_copies_taken_as_restart has the same shape): seqs 0..39, a 100 ms pause (> stale_us),
     # stray copies of 20..24 (old seq and time: 4 time_backwards, then a resync onto 24, which
     # restarts the books there), the sender resumes at 40..69. Sent 70; ok 71 + lost 15 counts
     # 24..39 twice.
-    copies = at(range(40)) + at([24]) + at(range(40, 70))
+    copies = on_timeline(range(40)) + on_timeline([24]) + on_timeline(range(40, 70))
     # Sample 30's time a bogus 2 s ahead: 31..34 time_backwards with a seq ahead, resync onto 35.
-    jump = at(range(30)) + [(30, t0 + 30000 + 2000000)] + at(range(35, 70))
+    jump = on_timeline(range(30)) + [(30, T0_US + 30000 + 2000000)] + on_timeline(range(35, 70))
     cases = (("a resync onto copies of old samples (ok 71, lost 15: 16 seqs twice)", copies,
               dict(samples_ok=71, samples_lost=15, time_backwards=4), True),
              ("the same with 5 seqs unaccounted (lost 10)", copies,
@@ -842,12 +857,11 @@ def test_resync_recount(workdir):
         os.makedirs(simdir, exist_ok=True)
         write_records_log(os.path.join(simdir, "run.lcmlog"), 70, records)
         write_books(simdir, 70, books)
-        r = tool("sim-summary", "--dir", simdir, "--check")
-        line = [x for x in r.stdout.splitlines() if "samples sent (" in x]
+        r, line = samples_check(simdir)
         twice = records is copies
         check("%s: sim-summary's samples check %s%s" % (what, "passes" if good else "fails",
                                                         ", naming the 16 seqs counted twice" if twice else ""),
-              len(line) == 1 and line[0].startswith("  ok   " if good else "  FAIL ")
+              verdict(line, good)
               and ("- the 16 seqs a resync onto old samples counted twice" in line[0]) == twice,
               "%s" % (line or r.stdout[-400:]))
         if n == 0:
@@ -857,28 +871,25 @@ def test_resync_recount(workdir):
 
 def test_lost_before_first(workdir):
     print("sim-summary: the seqs sent before the first the node received are lost, in no node counter")
-    t0 = 5000000
-    at = lambda ks: [(k, t0 + 1000 * k) for k in ks]  # noqa: E731  records on the sender's timeline
     # The real node's records and counters (libversor, both encodings): the sender's first 3 of
     # 70 never reach the node (ok 67, lost 0); the first 16 of 86 never do, then the stream of
     # test_resync_recount 16 seqs on (stray copies of 36..40 after a pause), whose 16 seqs counted
     # twice made ok 71 + lost 15 add up to the 86 sent without the 16 lost at the start.
-    cases = (("the first 3 samples lost", 70, at(range(3, 70)), dict(samples_ok=67), True, 3, 0),
-             ("the same with one more unaccounted (ok 66)", 70, at(range(3, 70)), dict(samples_ok=66), False, 3, 0),
+    cases = (("the first 3 samples lost", 70, on_timeline(range(3, 70)), dict(samples_ok=67), True, 3, 0),
+             ("the same with one more unaccounted (ok 66)", 70, on_timeline(range(3, 70)), dict(samples_ok=66), False, 3, 0),
              ("the first 16 lost, and 16 seqs counted twice by a resync onto old samples", 86,
-              at(range(16, 56)) + at([40]) + at(range(56, 86)),
+              on_timeline(range(16, 56)) + on_timeline([40]) + on_timeline(range(56, 86)),
               dict(samples_ok=71, samples_lost=15, time_backwards=4), True, 31, 16))
     for n, (what, sent, records, books, good, lost, twice) in enumerate(cases):
         simdir = os.path.join(workdir, "head-%d-sim" % n)
         os.makedirs(simdir, exist_ok=True)
         write_records_log(os.path.join(simdir, "run.lcmlog"), sent, records)
         write_books(simdir, sent, books)
-        r = tool("sim-summary", "--dir", simdir, "--check")
+        r, line = samples_check(simdir)
         before = records[0][0]
-        line = [x for x in r.stdout.splitlines() if "samples sent (" in x]
         check("%s: sim-summary's samples check %s, counting the %d sent before the first seq received"
               % (what, "passes" if good else "fails", before),
-              len(line) == 1 and line[0].startswith("  ok   " if good else "  FAIL ")
+              verdict(line, good)
               and " + the %d sent before the first seq the node received" % before in line[0],
               "%s" % (line or r.stdout[-400:]))
         check("%s: sim-summary's samples line says lost %d (%d before the first seq the node received)"
@@ -889,20 +900,18 @@ def test_lost_before_first(workdir):
 
 def test_first_seq_from_node(workdir):
     print("sim-summary: the node's own first seq (node.first_seq) decides the seqs lost before it")
-    t0 = 5000000
     # the node took seqs 3..69 of 70 (ok 67); the recorder started late and has its records from 10 on
-    records = [(k, t0 + 1000 * k) for k in range(10, 70)]
+    records = on_timeline(range(10, 70))
     for n, (what, first, good) in enumerate((("node.first_seq 3: the account closes", 3, True),
                                              ("no node.first_seq: the log's first record, 10, over-counts", None, False))):
         simdir = os.path.join(workdir, "first-seq-%d-sim" % n)
         os.makedirs(simdir, exist_ok=True)
         write_records_log(os.path.join(simdir, "run.lcmlog"), 70, records)
         write_books(simdir, 70, dict(samples_ok=67), first_seq=first)
-        r = tool("sim-summary", "--dir", simdir, "--check")
-        line = [x for x in r.stdout.splitlines() if "samples sent (" in x]
+        r, line = samples_check(simdir)
         want = 3 if first is not None else 10
         check("%s: sim-summary's samples check %s" % (what, "passes" if good else "fails"),
-              len(line) == 1 and line[0].startswith("  ok   " if good else "  FAIL ")
+              verdict(line, good)
               and " + the %d sent before the first seq the node received" % want in line[0],
               "%s" % (line or r.stdout[-400:]))
 
