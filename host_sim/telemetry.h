@@ -31,10 +31,10 @@ extern "C" {
 /* An open LCM publisher (opaque). */
 typedef struct vsr_tel vsr_tel;
 
-/* The node's counters, totals since start (frames_pending: a gauge), as
+/* The node's counters, totals since start (frames_pending, period_us: gauges), as
  * published on VERSOR_HEALTH (node_health_t without utime, which
- * vsr_tel_health stamps), in the type's order. One field per reject class of
- * docs/can.md; each field's node counter: docs/lcm.md. Frame account:
+ * vsr_tel_health stamps), in the type's order. One field per counter of
+ * vsr_node_health; each field's node counter: docs/lcm.md. Frame account:
  * frames_received == frames_used + frames_pending + rx_bad_crc .. rx_incomplete_frames. */
 typedef struct vsr_tel_health_rec {
     int64_t frames_received;      /* frames read from the socket and pushed to the node */
@@ -51,13 +51,27 @@ typedef struct vsr_tel_health_rec {
     int64_t rx_incomplete_frames; /* frames rejected: of samples never completed */
     int64_t rx_incomplete;        /* samples given up, never completed */
     int64_t rx_counter_jump;      /* samples whose counter is not the previous + 1 */
+    int64_t rx_counter_skipped;   /* counter values those jumps skipped (a hint) */
+    int64_t rx_mag_late;          /* MAG frames accepted after their sample */
+    int64_t rx_queue_overruns;    /* completed samples nobody popped, dropped */
     int64_t rx_time_backwards;    /* samples dropped: time went backwards */
+    int64_t samples_in;           /* samples the node took from the assembler */
     int64_t samples_ok;           /* samples taken in time order */
     int64_t samples_duplicate;    /* samples dropped: same seq and time again */
     int64_t samples_invalid;      /* samples not integrated: sensor-invalid */
+    int64_t samples_clipped;      /* samples taken with clip bits set */
     int64_t samples_lost;         /* samples (seqs) passed over */
     int64_t gaps_bridged;         /* gaps of 1..bridge_max samples integrated over */
+    int64_t gaps_long;            /* longer gaps, not integrated across */
     int64_t invalid_periods;      /* times the status entered INVALID */
+    int64_t stale_events;         /* times the input went stale */
+    int64_t resyncs;              /* timeline restarts */
+    int64_t time_wraps;           /* classic u32 time wraps crossed */
+    int64_t att_rejected;         /* samples the integrator refused */
+    int64_t numeric_faults;       /* non-finite attitudes caught */
+    int64_t output_overruns;      /* records nobody popped, dropped */
+    int64_t period_changes;       /* times the learned period was learned again */
+    int64_t period_us;            /* the sample period in use (a gauge) */
     int64_t kernel_drops;         /* frames dropped by the kernel (SO_RXQ_OVFL) */
     int64_t worst_latency_us;     /* worst receive-to-publish latency, us */
     int64_t mean_latency_us;      /* mean receive-to-publish latency, us */

@@ -95,13 +95,26 @@ static void widen_counters(const vsr_node *node, node_stats *st)
     t->rx_incomplete_frames += grew(c->incomplete_frames, pc->incomplete_frames);
     t->rx_incomplete += grew(c->incomplete_samples, pc->incomplete_samples);
     t->rx_counter_jump += grew(c->counter_jumps, pc->counter_jumps);
+    t->rx_counter_skipped += grew(c->counter_skipped, pc->counter_skipped);
+    t->rx_mag_late += grew(c->mag_late, pc->mag_late);
+    t->rx_queue_overruns += grew(c->queue_overruns, pc->queue_overruns);
     t->rx_time_backwards += grew(h->time_backwards, p->time_backwards);
+    t->samples_in += grew(h->samples_in, p->samples_in);
     t->samples_ok += grew(h->samples_ok, p->samples_ok);
     t->samples_duplicate += grew(h->dup_samples, p->dup_samples);
     t->samples_invalid += grew(h->samples_invalid, p->samples_invalid);
+    t->samples_clipped += grew(h->samples_clipped, p->samples_clipped);
     t->samples_lost += grew(h->samples_lost, p->samples_lost);
     t->gaps_bridged += grew(h->gaps_bridged, p->gaps_bridged);
+    t->gaps_long += grew(h->gaps_long, p->gaps_long);
     t->invalid_periods += grew(h->invalid_periods, p->invalid_periods);
+    t->stale_events += grew(h->stale_events, p->stale_events);
+    t->resyncs += grew(h->resyncs, p->resyncs);
+    t->time_wraps += grew(h->time_wraps, p->time_wraps);
+    t->att_rejected += grew(h->att_rejected, p->att_rejected);
+    t->numeric_faults += grew(h->numeric_faults, p->numeric_faults);
+    t->output_overruns += grew(h->output_overruns, p->output_overruns);
+    t->period_changes += grew(h->period_changes, p->period_changes);
     st->seen = *h;
 }
 
@@ -112,6 +125,7 @@ static void fill_health(const vsr_node *node, node_stats *st, vsr_tel_health_rec
     *r = st->total;
     r->frames_received = (int64_t)st->socket_frames;   /* each one pushed: can.frames_rx, widened */
     r->frames_pending = vsr_node_get_health(node)->can.frames_pending;   /* a gauge */
+    r->period_us = vsr_node_get_health(node)->period_us;                 /* a gauge */
     r->kernel_drops = (int64_t)st->kernel_drops;
     r->worst_latency_us = (int64_t)st->lat_worst_us;
     r->mean_latency_us = st->lat_n ? (int64_t)(st->lat_sum_us / st->lat_n) : 0;

@@ -34,7 +34,7 @@ TELEMETRY_LIBS   = $(LCM_LIBS)
 # Host code: C99 + POSIX, the house warnings (double is fine on the host).
 TEL_CFLAGS      := -std=c99 -D_POSIX_C_SOURCE=200809L $(WARN) $(OPT) -g
 
-.PHONY: lcmgen telemetry tools test-tools tools-test-log lcm-spy-jar
+.PHONY: lcmgen telemetry tools test-tools lcm-spy-jar
 
 lcmgen: $(LCMGEN_C_SRCS) $(LCMGEN_PY_STAMP)
 
@@ -88,9 +88,6 @@ test-tools: $(VENV_STAMP) $(LCMGEN_PY_STAMP) $(LCMGEN_JAR) $(TEL_PUBLISH)
 	@$(PY) tools/tests/test_tools.py --tel-publish $(TEL_PUBLISH) \
 	  --lcm-logger $(LCM_LOGGER) --lcm-logplayer $(LCM_LOGPLAYER) --log $(TOOLS_TEST_LOG) --workdir $(TOOLS_TEST)
 
-# Regenerates the committed synthetic log (real LCM + lcm-logger in a netns).
-tools-test-log: $(VENV_STAMP) $(LCMGEN_PY_STAMP)
-	@$(APT) iproute2
-	tools/tests/netns.sh $(PY) tools/tests/make-test-log.py --lcm-logger $(LCM_LOGGER) -o $(TOOLS_TEST_LOG)
+# tools-test-log (re-records $(TOOLS_TEST_LOG)): mk/sim.mk, with the run-sim rules.
 
 TEST_TARGETS += test-tools

@@ -21,6 +21,19 @@ test-sim: $(SIM_DEPS)
 
 TEST_TARGETS += test-sim
 
+# Re-records the committed test log, after node_health_t or another type
+# changed: a real run-sim recording (default scenario, 0.6 s, with drop,
+# corrupt, dup and reorder faults and a foreign burst of 6 frames, so that CRC, identifier,
+# duplicate and incomplete rejects, gaps and lost samples show). test-tools
+# records its own synthetic log (tools/tests/make-test-log.py) on every run.
+# No --check: with samples lost, fewer than 99 % of them join truth.
+TOOLS_TEST_LOG_RUN := $(BUILD)/tools-test-log-run
+.PHONY: tools-test-log
+tools-test-log: $(SIM_DEPS)
+	host_sim/run-sim --scenario default --duration 0.6 --out $(TOOLS_TEST_LOG_RUN) \
+	  -- --fault drop=0.01,corrupt=0.02,dup=0.02,reorder=0.01,burst=6
+	cp $(TOOLS_TEST_LOG_RUN)/run.lcmlog $(TOOLS_TEST_LOG)
+
 # The recorder make sim uses (lcm-logger with an unbounded subscription queue).
 $(RECORD_BIN): host_sim/versor_record.c $(VENV)/.stamp
 	@mkdir -p $(@D)

@@ -116,6 +116,28 @@ def frames_line(h):
                "  UNACCOUNTED %d" % left if left else ""))
 
 
+# The samples account of node_health_t (node.h): every sample the node took in is in
+# exactly one of these. samples_in = samples_ok + samples_duplicate + rx_time_backwards + samples_invalid.
+SAMPLE_CLASSES = (("ok", "samples_ok"), ("duplicate", "samples_duplicate"),
+                  ("time backwards", "rx_time_backwards"), ("invalid", "samples_invalid"))
+
+
+def samples_left(h):
+    """samples_in minus the samples of its four classes: 0 when the samples account closes."""
+    return h.samples_in - sum(getattr(h, f) for _, f in SAMPLE_CLASSES)
+
+
+def _samples_sum(h):
+    """'in N = ok N + duplicate N + time backwards N + invalid N' of a node_health_t."""
+    return "in %d = %s" % (h.samples_in, " + ".join("%s %d" % (k, getattr(h, f)) for k, f in SAMPLE_CLASSES))
+
+
+def samples_line(h):
+    """The samples account of a node_health_t on one line; it ends in UNACCOUNTED n unless it closes."""
+    left = samples_left(h)
+    return "samples       : %s%s" % (_samples_sum(h), "  UNACCOUNTED %d" % left if left else "")
+
+
 def _report_int(report, key):
     """An integer line of a key=value exit report; None when missing or not a number."""
     try:
@@ -134,20 +156,62 @@ ACCOUNT_KEYS = (("frames_received", "node.socket_frames"), ("frames_received", "
                 ("rx_incomplete_frames", "node.incomplete_frames"))
 
 
-def health_account(h, node):
-    """(ok, line) of the check: the frame account of the VERSOR_HEALTH message h closes and
-    every field of it equals the node's exit report (node.*; a missing line differs)."""
-    rejected, left = frame_account(h)
-    pairs = [(f, getattr(h, f), k) for f, k in ACCOUNT_KEYS] + [("rejected", rejected, "node.frames_rejected")]
-    diff = ["%s %d != %s %s" % (f, v, k, node.get(k, "missing")) for f, v, k in pairs if v != _report_int(node, k)]
-    what = ("the last VERSOR_HEALTH's frame account closes and matches the node's exit report: "
-            "received %d = used %d + pending %d + rejected %d"
-            % (h.frames_received, h.frames_used, h.frames_pending, rejected))
+def _report_differs(pairs, node):
+    """'field v != key line' for each (field, v, key) whose exit report line is not v (a missing line differs)."""
+    return ["%s %d != %s %s" % (f, v, k, node.get(k, "missing")) for f, v, k in pairs if v != _report_int(node, k)]
+
+
+def _account_check(what, left, diff):
+    """(ok, line) of an account check: it closes (left 0) and nothing differs from the exit report."""
     if left:
         what += " (UNACCOUNTED %d)" % left
     if diff:
         what += " (%s)" % ", ".join(diff)
     return left == 0 and not diff, what
+
+
+def health_account(h, node):
+    """(ok, line) of the check: the frame account of the VERSOR_HEALTH message h closes and
+    every field of it equals the node's exit report (node.*; a missing line differs)."""
+    rejected, left = frame_account(h)
+    pairs = [(f, getattr(h, f), k) for f, k in ACCOUNT_KEYS] + [("rejected", rejected, "node.frames_rejected")]
+    return _account_check("the last VERSOR_HEALTH's frame account closes and matches the node's exit report: "
+                          "received %d = used %d + pending %d + rejected %d"
+                          % (h.frames_received, h.frames_used, h.frames_pending, rejected),
+                          left, _report_differs(pairs, node))
+
+
+# The other node_health_t fields and the node's exit report lines they must equal
+# (mean_latency_us: the line has one decimal, the field is truncated).
+COUNTER_KEYS = (("rx_incomplete", "node.incomplete_samples"), ("rx_counter_jump", "node.counter_jumps"),
+                ("rx_counter_skipped", "node.counter_skipped"), ("rx_mag_late", "node.mag_late"),
+                ("rx_queue_overruns", "node.queue_overruns"), ("rx_time_backwards", "node.time_backwards"),
+                ("samples_in", "node.samples_in"), ("samples_ok", "node.samples_ok"),
+                ("samples_duplicate", "node.dup_samples"), ("samples_invalid", "node.samples_invalid"),
+                ("samples_clipped", "node.samples_clipped"), ("samples_lost", "node.samples_lost"),
+                ("gaps_bridged", "node.gaps_bridged"), ("gaps_long", "node.gaps_long"),
+                ("invalid_periods", "node.invalid_periods"), ("stale_events", "node.stale_events"),
+                ("resyncs", "node.resyncs"), ("time_wraps", "node.time_wraps"),
+                ("att_rejected", "node.att_rejected"), ("numeric_faults", "node.numeric_faults"),
+                ("output_overruns", "node.output_overruns"), ("period_changes", "node.period_changes"),
+                ("period_us", "node.period_us"), ("kernel_drops", "node.kernel_drops"),
+                ("worst_latency_us", "node.latency_worst_us"))
+
+
+def health_counters(h, node):
+    """(ok, line) of the check: the samples account of the VERSOR_HEALTH message h closes and
+    every field of it but the frame account's (health_account) equals the node's exit report."""
+    diff = _report_differs([(f, getattr(h, f), k) for f, k in COUNTER_KEYS], node)
+    try:
+        mean = float(node["node.latency_mean_us"])
+    except (KeyError, ValueError):
+        mean = None
+    if mean is None or not h.mean_latency_us - 0.05 <= mean < h.mean_latency_us + 1.05:
+        diff.append("mean_latency_us %d != node.latency_mean_us %s"
+                    % (h.mean_latency_us, node.get("node.latency_mean_us", "missing")))
+    return _account_check("the last VERSOR_HEALTH's samples account closes and its %d other counters match the "
+                          "node's exit report: %s" % (len(COUNTER_KEYS) + 1, _samples_sum(h)),
+                          samples_left(h), diff)
 
 
 LOG_SYNC = b"\xed\xa1\xda\x01"
@@ -535,6 +599,7 @@ class RunState:
         if hl is not None:
             L.append("node health   :")
             L.append(frames_line(hl))
+            L.append(samples_line(hl))
             for i in range(0, len(HEALTH_FIELDS), 3):
                 L.append("  " + "  ".join("%-20s %9d" % (f, getattr(hl, f))
                                           for f in HEALTH_FIELDS[i:i + 3]))

@@ -5,7 +5,8 @@ the valid stream intact (every frame used, every sample integrated, the same
 final attitude as the library's node run offline on the simulator's own
 frames); every published attitude finite and unit; the node alive until the
 signal and exit status 0 after it; the node's last VERSOR_HEALTH (recorded in
-OUTDIR/<bus>.lcmlog) closes its frame account and equals its exit report.
+OUTDIR/<bus>.lcmlog) closes its frame and samples accounts and equals its
+exit report, every field.
 Prints the comparison table (also written to OUTDIR/summary.md) and exits
 non-zero on any failure."""
 import math
@@ -150,6 +151,8 @@ for bus in ("classic", "fd"):
         ok, what = vl.health_account(health[-1], n)
         check(bus, what, ok)
         account = "closes" if ok else "**does not close**"
+        ok2, what2 = vl.health_counters(health[-1], n)
+        check(bus, what2, ok2)
     else:
         check(bus, "VERSOR_HEALTH was recorded", False)
     rows.append(

@@ -89,8 +89,10 @@ def health(k):
     h.rx_incomplete_frames = 2 * (k // 150)    # ... with the 2 frames each that came
     h.frames_received = (h.frames_used + h.frames_pending + h.rx_bad_crc + h.rx_unknown_id
                          + h.rx_duplicate + h.rx_incomplete_frames)
-    h.samples_ok = k
+    h.samples_in = h.samples_ok = k            # the samples account closes: every sample taken
+    h.period_us = round(1e6 / RATE_HZ) if k >= 9 else 0   # a gauge: learned from the first 8 intervals
     h.rx_counter_jump = 1 if k > 120 else 0
+    h.rx_counter_skipped = 2 if k > 120 else 0   # the jump skipped the 2 counters of the lost samples
     h.samples_lost = 2 if k > 120 else 0
     h.gaps_bridged = 1 if k > 120 else 0
     h.worst_latency_us = 180 + k // 10

@@ -31,6 +31,10 @@ LCM traffic stays there, then checks:
     the monitor's frames line closes on the fresh and the committed log, says
     UNACCOUNTED n on health messages that do not close, and sim-summary
     --check fails on those and on a node exit report that differs;
+  - the samples account of VERSOR_HEALTH (in = ok + duplicate + time
+    backwards + invalid) on the monitor's samples line, and sim-summary
+    --check comparing every other counter with the node's exit report
+    (failing on one that differs or is missing);
   - sim-summary --check's samples account: sent = ok + invalid + lost (a
     repeat is no sample sent; a time_backwards may be one with a new seq;
     the seqs a resync onto old samples made the node count twice come off;
@@ -106,6 +110,18 @@ def want_frames_line(h):
             "format %d, error %d, remote %d, counter %d, duplicate %d, incomplete %d)"
             % ((h.frames_received, h.frames_used, h.frames_pending, sum(rej)) + rej)
             + ("  UNACCOUNTED %d" % left if left else ""))
+
+
+def want_samples_line(h):
+    """The monitor's samples line for node_health_t h, worked out here from the field names."""
+    parts = (h.samples_ok, h.samples_duplicate, h.rx_time_backwards, h.samples_invalid)
+    left = h.samples_in - sum(parts)
+    return ("samples       : in %d = ok %d + duplicate %d + time backwards %d + invalid %d" % ((h.samples_in,) + parts)
+            + ("  UNACCOUNTED %d" % left if left else ""))
+
+
+def samples_lines(out):
+    return [x for x in out.splitlines() if x.startswith("samples       :")]
 
 
 def frames_lines(out):
@@ -229,6 +245,9 @@ def test_monitor_live(tel_publish):
     check("monitor shows tel_publish's frame account, which does not close: UNACCOUNTED",
           frames_lines(out) == [want_frames_line(h)] and "UNACCOUNTED -" in want_frames_line(h),
           "%s, want %s" % (frames_lines(out), want_frames_line(h)))
+    check("monitor shows tel_publish's samples account, which does not close: UNACCOUNTED",
+          samples_lines(out) == [want_samples_line(h)] and "UNACCOUNTED -" in want_samples_line(h),
+          "%s, want %s" % (samples_lines(out), want_samples_line(h)))
     r = subprocess.run([PY, os.path.join(TOOLS, "versor-monitor"), "--once", "--timeout", "0.5"],
                        capture_output=True, text=True, timeout=20)
     check("monitor --once exits 1 when nothing arrives", r.returncode == 1, r.stderr.strip())
@@ -331,6 +350,10 @@ def test_log(path, workdir, tag):
           last_health and frames_lines(out) == [want_frames_line(last_health[0])]
           and "UNACCOUNTED" not in out and last_health[0].frames_received > 0,
           "%s, want %s" % (frames_lines(out), last_health and want_frames_line(last_health[0])))
+    check("%s: monitor's samples line closes (in = ok + duplicate + time backwards + invalid) on the last health"
+          % tag, last_health and samples_lines(out) == [want_samples_line(last_health[0])]
+          and last_health[0].samples_in > 0,
+          "%s, want %s" % (samples_lines(out), last_health and want_samples_line(last_health[0])))
     if synthetic and m:
         check("%s: monitor error = the known perturbation %.6f deg" % (tag, perturb_deg),
               all(near(float(m.group(k)), perturb_deg, 2e-5) for k in (1, 2, 3, 4)), m.group(0))
@@ -766,6 +789,63 @@ def test_frame_account(workdir):
           "%s" % (line or r.stdout[-400:]))
 
 
+def node_report(h):
+    """The exit report (node.out) of a node whose counters are those of node_health_t h."""
+    lines = ["%s=%d" % (k, getattr(h, f)) for f, k in V.COUNTER_KEYS]
+    lines += ["node.%s=%d" % (k, getattr(h, f)) for f, k in NODE_OUT_KEYS]
+    rejected = sum(getattr(h, f) for _, f in V.FRAME_REJECTS)
+    # a true mean of 61.96 us: the field truncates it to 61, the report line rounds it to 62.0
+    lines += ["node.frames_rejected=%d" % rejected, "node.latency_mean_us=%.1f" % (h.mean_latency_us + 0.96)]
+    return "\n".join(lines) + "\n"
+
+
+def test_health_counters(workdir):
+    print("VERSOR_HEALTH: the samples account and every counter against the node's exit report")
+    fields = dict(samples_in=1000, samples_ok=990, samples_duplicate=3, rx_time_backwards=2, samples_invalid=5,
+                  rx_incomplete=4, rx_counter_jump=6, rx_counter_skipped=9, rx_mag_late=1, rx_queue_overruns=2,
+                  samples_clipped=7, samples_lost=8, gaps_bridged=3, gaps_long=2, invalid_periods=4,
+                  stale_events=1, resyncs=1, time_wraps=1, att_rejected=2, numeric_faults=1, output_overruns=3,
+                  period_changes=1, period_us=10000, kernel_drops=5, worst_latency_us=480, mean_latency_us=61)
+    good = _health(40, 30, 2, rx_bad_crc=8, **fields)
+    covered = ({f for f, _ in V.ACCOUNT_KEYS} | {f for _, f in V.FRAME_REJECTS} | {f for f, _ in V.COUNTER_KEYS}
+               | {"mean_latency_us"})
+    check("every node_health_t field is checked against the exit report (frame account, COUNTER_KEYS or mean)",
+          set(V.HEALTH_FIELDS) == covered and len(V.HEALTH_FIELDS) == 38,
+          "%d fields, %s" % (len(V.HEALTH_FIELDS), sorted(set(V.HEALTH_FIELDS) ^ covered)))
+    report = node_report(good)
+    cases = (("closes and matches", good, report, 0, None),
+             ("a sample in no class", _health(40, 30, 2, rx_bad_crc=8, **dict(fields, samples_in=1001)),
+              report.replace("node.samples_in=1000", "node.samples_in=1001"), 1, None),
+             ("resyncs 1 on LCM, 2 in the exit report", good, report.replace("node.resyncs=1", "node.resyncs=2"),
+              0, "resyncs 1 != node.resyncs 2"),
+             ("period_us missing from the exit report", good, report.replace("node.period_us=10000\n", ""),
+              0, "period_us 10000 != node.period_us missing"),
+             ("mean latency 61 on LCM, 62.1 in the exit report", good,
+              report.replace("node.latency_mean_us=62.0", "node.latency_mean_us=62.1"),
+              0, "mean_latency_us 61 != node.latency_mean_us 62.1"))
+    for n, (what, h, text, left, diff) in enumerate(cases):
+        simdir = os.path.join(workdir, "counters-%d-sim" % n)
+        os.makedirs(simdir, exist_ok=True)
+        log = V.lcm.EventLog(os.path.join(simdir, "run.lcmlog"), "w", overwrite=True)
+        log.write_event(1000, V.CH_TRUTH, _truth(0, 0, (1, 0, 0, 0)).encode())
+        log.write_event(2000, V.CH_ATTITUDE, _att(0, 0, (1, 0, 0, 0)).encode())
+        log.write_event(3000, V.CH_HEALTH, h.encode())
+        log.close()
+        with open(os.path.join(simdir, "node.out"), "w") as f:
+            f.write(text)
+        r = tool("versor-monitor", "--log", os.path.join(simdir, "run.lcmlog"))
+        want = want_samples_line(h)
+        check("%s: monitor's samples line %s" % (what, "closes" if not left else "ends in UNACCOUNTED %d" % left),
+              r.returncode == 0 and samples_lines(r.stdout) == [want] and ("UNACCOUNTED" in want) == bool(left),
+              "rc %d: %s, want %s" % (r.returncode, samples_lines(r.stdout), want))
+        r = tool("sim-summary", "--dir", simdir, "--check")
+        line = [x for x in r.stdout.splitlines() if "samples account closes" in x]
+        good_case = not left and diff is None
+        check("%s: sim-summary --check's counters check %s" % (what, "passes" if good_case else "fails"),
+              verdict(line, good_case) and ("UNACCOUNTED %d" % left in line[0]) == bool(left)
+              and (diff in line[0] if diff else "!=" not in line[0]), "%s" % (line or r.stdout[-400:]))
+
+
 def test_sample_account(workdir):
     print("sim-summary --check: samples sent = ok + invalid + lost (repeats are no samples sent)")
     cases = (("a repeated sample (dup_samples 1)", 2000, dict(samples_ok=2000, dup_samples=1), True),
@@ -1155,6 +1235,7 @@ def main():
     test_yaw_wrap(args.workdir)
     test_monitor_join(args.workdir)
     test_frame_account(args.workdir)
+    test_health_counters(args.workdir)
     test_sample_account(args.workdir)
     test_resync_recount(args.workdir)
     test_lost_before_first(args.workdir)
