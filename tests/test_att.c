@@ -336,6 +336,9 @@ static void test_orders(void)
     VT_CHECK(ex1 / ex2 > 3.4 && ex1 / ex2 < 4.6);        /* one-sample: h^2 (non-commutativity) */
 }
 
+/* Equal component by component (0 == -0). */
+static bool same_quat(vsr_quat a, vsr_quat b) { return a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z; }
+
 /* Q(phi) - 1 against double over 1e-8 .. 3 rad: both parts to a few eps
  * relative (the point: cos - 1 keeps its precision); 0 -> 0; non-finite -> 0. */
 static void test_expm1(void)
@@ -378,7 +381,8 @@ static void test_expm1(void)
     VT_CHECK(z.w == 0.0f && z.x == 0.0f && z.y == 0.0f && z.z == 0.0f);
     vsr_quat nn = vsr_rotvec_expm1(vsr_vec3_make(NAN, 0, 0)), ni = vsr_rotvec_expm1(vsr_vec3_make(INFINITY, 1, 0));
     vsr_quat big = vsr_rotvec_expm1(vsr_vec3_make(1e30f, 1e30f, 0));
-    VT_CHECK(nn.w == 0.0f && nn.x == 0.0f && ni.w == 0.0f && ni.x == 0.0f && big.w == 0.0f && big.x == 0.0f);
+    VT_CHECK(same_quat(nn, vsr_quat_make(0, 0, 0, 0)) && same_quat(ni, vsr_quat_make(0, 0, 0, 0)) &&
+             same_quat(big, vsr_quat_make(0, 0, 0, 0)));
 }
 
 /* vsr_att_get between whole intervals: CONING2 after one sample returns
@@ -413,7 +417,6 @@ static void test_mid_interval(void)
 }
 
 /* Bad samples are ignored and counted; the state never becomes NaN. */
-static bool same_quat(vsr_quat a, vsr_quat b) { return a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z; }
 
 static void test_bad_inputs(void)
 {
@@ -1149,6 +1152,31 @@ static void test_prod_err(void)
     vt_measure("prod_err_mismatches", (double)bad, "of 200000 products (bit for bit against double)");
 }
 
+/* A sample rejected right after a whole interval (a CONING2 pair, whose
+ * update is still due: att.c "CONING2's split update") commits what was due
+ * and adds nothing: no half of the pair is applied a second time. */
+static void test_rejected_after_interval(void)
+{
+    double worst = 0;
+    for (int m = VSR_ATT_EULER; m <= VSR_ATT_CONING3; m++) {
+        vsr_att s;
+        vsr_att_init(&s, vsr_quat_normalize(vsr_quat_make(0.8f, -0.2f, 0.4f, 0.3f)), (vsr_att_method)m);
+        for (int k = 0; k < 6; k++) vsr_att_add_dtheta(&s, vsr_vec3_make(2e-3f, -1e-3f * (float)k, 1.5e-3f));
+        rq before = rq_of(vsr_att_get(&s));
+        vsr_att_add_dtheta_dt(&s, vsr_vec3_make(1e-3f, 0, 0), 0.0f);   /* dt <= 0 */
+        double e = err_of(before, vsr_att_get(&s));
+        vsr_att_add_rate(&s, vsr_vec3_make(NAN, 0, 0), 1e-3f);
+        double e2 = err_of(before, vsr_att_get(&s));
+        vsr_att_add_dtheta(&s, vsr_vec3_make(0, INFINITY, 0));
+        double e3 = err_of(before, vsr_att_get(&s));
+        e = fmax(e, fmax(e2, e3));
+        if (e > worst) worst = e;
+        VT_CHECK(vsr_att_rejected(&s) == 3u && vsr_att_accepted(&s) == 6u);
+    }
+    vt_measure("rejected_after_interval_worst", worst, "rad");
+    VT_LE(worst, 1e-6);   /* the pair's first half again would be 2.5e-3 rad */
+}
+
 /* ---- condition outcomes found untaken by make test-coverage ------------- */
 
 /* A CONING3 interval whose third sample has no duration (add_dtheta after two
@@ -1312,6 +1340,7 @@ void suite_att(void)
     test_rate_polynomials();
     test_increment_cap();
     test_mixed_inputs();
+    test_rejected_after_interval();
     test_accepted_counted();
     test_step_limits();
     test_dtheta_dt_large();

@@ -427,7 +427,7 @@ static void test_extreme_magnitudes(void)
 /* vsr_sqrtf_soft (src/sqrt.c, the square root of cores without an FPU one)
  * bit for bit as sqrtf: [1, 4) (both exponent parities, every 7th float on
  * the host, every 997th on a target), random positive floats from 2^-149 to
- * FLT_MAX, and the specials. */
+ * FLT_MAX, both sides of the subnormal boundary, and the specials. */
 static void test_sqrt_soft(void)
 {
 #if defined(__arm__) || defined(__riscv)
@@ -456,6 +456,8 @@ static void test_sqrt_soft(void)
     VT_CHECK(vsr_sqrtf_soft(INFINITY) == INFINITY && isnan(vsr_sqrtf_soft(-1.0f)) && isnan(vsr_sqrtf_soft(NAN)) &&
              isnan(vsr_sqrtf_soft(-INFINITY)) && isnan(vsr_sqrtf_soft(-0x1p-149f)));
     VT_CHECK(vsr_sqrtf_soft(0x1p-149f) == sqrtf(0x1p-149f) && vsr_sqrtf_soft(FLT_MAX) == sqrtf(FLT_MAX));
+    /* the two sides of the subnormal boundary: FLT_MIN and the largest subnormal */
+    VT_CHECK(vsr_sqrtf_soft(FLT_MIN) == sqrtf(FLT_MIN) && vsr_sqrtf_soft(0x1.fffffcp-127f) == sqrtf(0x1.fffffcp-127f));
     vt_measure("sqrt_soft_mismatches", (double)bad, "against sqrtf, bit for bit");
     (void)n;
 }
