@@ -53,7 +53,7 @@ test-host: $(TEST_HOST_BIN)
 # ---- end to end, over a real vcan0 (host_sim/vcan-run: natively or in a VM) ----
 
 E2E_DIR := $(BUILD)/e2e
-test-e2e: $(SIM_BIN) $(NODE_BIN) $$(VENV_STAMP)
+test-e2e: $(SIM_BIN) $(NODE_BIN) $$(RECORD_BIN) tools $$(VENV_STAMP)
 	host_sim/vcan-run -- host_sim/tests/e2e.sh $(E2E_DIR)
 	$(PY) host_sim/tests/e2e_check.py $(E2E_DIR)
 

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # End-to-end runs: versor-sim -> vcan0 -> versor-node, every case in one
 # call (run it through host_sim/vcan-run). Writes OUTDIR/<case>.sim and
-# OUTDIR/<case>.node (the key=value exit reports); host_sim/tests/e2e_check.py
-# judges them.   usage: e2e.sh OUTDIR [quick]
+# OUTDIR/<case>.node (the key=value exit reports), and for the recorded cases
+# OUTDIR/<case>.lcmlog; host_sim/tests/e2e_check.py judges them.
+# usage: e2e.sh OUTDIR [quick]
 set -u
 out=$1
 mode=${2:-full}
 S=build/host/versor-sim
 N=build/host/versor-node
 mkdir -p "$out"
-rm -f "$out"/*.sim "$out"/*.node "$out"/*.err "$out"/*.ready
+rm -f "$out"/*.sim "$out"/*.node "$out"/*.err "$out"/*.ready "$out"/*.lcmlog "$out"/*.record
 
 # The TCG VM's host can stall a vCPU for tens of ms, under load for hundreds:
 # the assembler's and the staleness timeouts (host time) are widened so that
@@ -17,12 +18,16 @@ rm -f "$out"/*.sim "$out"/*.node "$out"/*.err "$out"/*.ready
 # given up when the next ones complete).
 NODE_T="--timeout-us 1000000 --stale-us 5000000"
 
-# run NAME "SIM ARGS" "NODE ARGS"   (--fd in SIM ARGS selects CAN FD for both)
+. host_sim/tests/record.sh
+
+# run NAME "SIM ARGS" "NODE ARGS" [record]   (--fd in SIM ARGS selects CAN FD
+# for both; record: the LCM traffic to OUTDIR/NAME.lcmlog, record.sh)
 run() {
-  local name=$1 simargs=$2 nodeargs=$3 bus=""
+  local name=$1 simargs=$2 nodeargs=$3 rec=${4:-} bus=""
   case " $simargs " in *" --fd "*) bus=--fd ;; esac
   local q0
   q0=$($S $simargs --info | sed -n 's/^q_first=//p')
+  [ -n "$rec" ] && record_start "$out/$name.lcmlog"
   $N --can vcan0 $bus --q0 "$q0" --ready-file "$out/$name.ready" --quiet $NODE_T $nodeargs \
      > "$out/$name.node" 2> "$out/$name.node.err" &
   local np=$! i
@@ -33,6 +38,7 @@ run() {
   kill -INT $np
   wait $np
   echo "node.rc=$?" >> "$out/$name.node"
+  [ -n "$rec" ] && record_stop "$out/$name.lcmlog"
   echo "case.wall_ms=$(( ($(date +%s%N) - t0) / 1000000 ))" >> "$out/$name.sim"
   echo "e2e: $name done" >&2
 }
@@ -46,8 +52,9 @@ run replay_fd "--scenario replay --replay /work/shared/data/broad/01_undisturbed
 
 # 1c. A sensor whose output rate drops from 1 kHz to 100 Hz after 2 s (seq
 #     consecutive), classic and FD: the node learns its period again (node.h).
-run rate_change_classic "--scenario coning --duration 4 --fast --seed 13 --rate-change 2,100" ""
-run rate_change_fd      "--scenario coning --duration 4 --fast --seed 14 --rate-change 2,100 --fd" ""
+#     Recorded: the node's last VERSOR_HEALTH must carry what its exit report says.
+run rate_change_classic "--scenario coning --duration 4 --fast --seed 13 --rate-change 2,100" "" record
+run rate_change_fd      "--scenario coning --duration 4 --fast --seed 14 --rate-change 2,100 --fd" "" record
 
 # 2. Each fault alone, then all together, on both encodings.
 [ "$mode" = quick ] && dur=2 || dur=4
@@ -59,7 +66,8 @@ for bus in classic fd; do
     seed=$((seed + 1))
     name="fault_${bus}_${f%%=*}"
     case $f in *,corrupt*) name="fault_${bus}_all" ;; esac
-    run "$name" "--scenario mixed --duration $dur --fast --seed $seed $b --fault $f" ""
+    rec=""; [ "$name" = "fault_${bus}_all" ] && rec=record   # recorded, as 1c
+    run "$name" "--scenario mixed --duration $dur --fast --seed $seed $b --fault $f" "" $rec
   done
 done
 

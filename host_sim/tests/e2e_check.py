@@ -1,15 +1,20 @@
 #!/usr/bin/env python3
 """Judges the end-to-end runs of host_sim/tests/e2e.sh: exact fault-counter
 agreement between simulator and node, accuracy against truth within the
-algorithm's own (double-precision) result for the input given, throughput.
+algorithm's own (double-precision) result for the input given, throughput;
+on the recorded cases, the node's last VERSOR_HEALTH against its exit report.
 usage: e2e_check.py OUTDIR   (exit status 1 on any failed check)"""
 import math
 import os
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+import versor_lcm as vl  # noqa: E402  (the LCM types and the health checks)
+
 out = sys.argv[1]
 failures = []
 lines = []
+recorded = []   # the cases whose LCM recording was checked
 
 
 def load(path):
@@ -207,6 +212,29 @@ def rate_change(name, s, n, classic):
                  f"{' (classic: the 8 long gaps are not integrated across)' if classic else extra}; live = offline node to {off:.2g}")
 
 
+def lcm_health(name, n):
+    """The recorded case's LCM log is whole and its last VERSOR_HEALTH closes both
+    accounts and carries every counter of the node's exit report."""
+    recorded.append(name)
+    rep, health = vl.LogReport(), []
+    try:
+        health = [m for _, ch, m in vl.read_log(os.path.join(out, name + ".lcmlog"), rep)
+                  if ch == vl.CH_HEALTH and m is not None]
+    except Exception as e:   # a missing or unreadable log is a failure, not a traceback
+        check(name, "the LCM recording is readable", False, f"({e})")
+        return
+    check(name, "the LCM recording is whole", rep.problem() is None, f"({rep.problem()})")
+    if not check(name, "VERSOR_HEALTH was recorded", bool(health)):
+        return
+    h = health[-1]
+    for ok, what in (vl.health_account(h, n), vl.health_counters(h, n)):
+        check(name, what, ok)
+    lines.append(f"{name:24s} LCM: last of {len(health)} VERSOR_HEALTH = exit report, every field"
+                 f" (samples_in {h.samples_in}, lost {h.samples_lost}, bridged {h.gaps_bridged},"
+                 f" long gaps {h.gaps_long}, invalid periods {h.invalid_periods},"
+                 f" period {h.period_us} us after {h.period_changes} change)")
+
+
 def throughput(name, s, n):
     rate_sim, rate_node = num(s, "sim.samples_per_s"), num(n, "node.samples_per_s")
     lines.append(f"{name:24s} sim {rate_sim:.0f} samples/s, node {rate_node:.0f} samples/s over {n['node.busy_s']} s,"
@@ -227,6 +255,7 @@ for name, classic in (("rate_change_classic", True), ("rate_change_fd", False)):
     if s:
         common(name, s, n, period_changes=1)
         rate_change(name, s, n, classic)
+        lcm_health(name, n)
 
 s, n = case_files("replay_fd")
 if s:
@@ -258,6 +287,11 @@ for name in names:
     if s:
         common(name, s, n)
         faults(name, s, n)
+        if name.endswith("_all"):
+            lcm_health(name, n)
+
+check("lcm", "the 4 recorded cases' VERSOR_HEALTH checked", len(recorded) == 4, f"({recorded})")
+
 
 def tp_case(name):
     s, n = case_files(name)

@@ -7,20 +7,18 @@
 # the maximum rate). The node is stopped with SIGTERM (classic) / SIGINT (FD)
 # after checking that it is still running. Writes OUTDIR/<bus>.{node,sim,hostile}
 # (key=value reports; the node's stdout also has every attitude record) and
-# OUTDIR/<bus>.lcmlog (versor-record: the LCM traffic, for the frame account
-# of the node's last VERSOR_HEALTH); host_sim/tests/hostile_check.py judges
+# OUTDIR/<bus>.lcmlog (versor-record, record.sh: the LCM traffic, for the
+# node's last VERSOR_HEALTH); host_sim/tests/hostile_check.py judges
 # them.   usage: hostile.sh OUTDIR
 set -u
 out=$1
 S=build/host/versor-sim
 N=build/host/versor-node
 H=build/host/versor-hostile
-R=build/host/versor-record
 dur=${HOSTILE_SECONDS:-6}
+. host_sim/tests/record.sh
 mkdir -p "$out"
 rm -f "$out"/*.node "$out"/*.sim "$out"/*.hostile "$out"/*.err "$out"/*.ready "$out"/*.lcmlog "$out"/*.record
-sysctl -qw net.core.rmem_max=33554432 2>/dev/null || true   # the recorder's UDP buffer, as run-sim
-export LCM_DEFAULT_URL=${LCM_DEFAULT_URL:-"udpm://239.255.76.67:7667?ttl=0&recv_buf_size=33554432"}
 
 # vcan has no arbitration: a burst queues ahead of the stream's next frames,
 # and the TCG VM takes tens of ms to send one (hundreds when the host is
@@ -32,8 +30,7 @@ for bus in classic fd; do
   [ $bus = fd ] && { b=--fd; sig=INT; }
   simargs="--scenario coning --duration $dur --rate 200 --seed 7 $b"
   q0=$($S $simargs --info | sed -n 's/^q_first=//p')
-  $R "$out/$bus.lcmlog" > "$out/$bus.record" 2>&1 &
-  rp=$!
+  record_start "$out/$bus.lcmlog"
   $N --can vcan0 $b --q0 "$q0" --print 1 --quiet --timeout-us 1000000 --stale-us 5000000 --ready-file "$out/$bus.ready" \
      > "$out/$bus.node" 2> "$out/$bus.node.err" &
   np=$!
@@ -53,17 +50,7 @@ for bus in classic fd; do
   wait $np
   rc=$?
   { echo "node.alive_before_signal=$alive"; echo "node.signal=$sig"; echo "node.rc=$rc"; } >> "$out/$bus.node"
-  # the node published its last VERSOR_HEALTH at exit: stop the recorder once
-  # its log stopped growing (the emulated machine may be behind)
-  last=-1
-  for i in $(seq 60); do
-    size=$(stat -c %s "$out/$bus.lcmlog" 2>/dev/null || echo 0)
-    [ "$size" = "$last" ] && break
-    last=$size; sleep 0.5
-  done
-  kill -INT $rp 2>/dev/null
-  wait $rp
-  echo "record.rc=$?" >> "$out/$bus.record"
+  record_stop "$out/$bus.lcmlog"
   echo "hostile: $bus done" >&2
 done
 exit 0
