@@ -42,6 +42,9 @@ $(LIB): $(LIB_OBJS)
 $(BUILD)/obj:
 	@mkdir -p $@
 
+# mk/*.mk are read in name order: a prerequisite defined in a later file is
+# written $$(VAR), expanded a second time once every file is read.
+.SECONDEXPANSION:
 -include $(sort $(wildcard mk/*.mk))
 
 # Runs every registered test target, the fast library checks first; the

@@ -22,7 +22,9 @@ $(COV)/%.o: src/%.c $(LIB_HDRS) | cov-deps
 	@mkdir -p $(@D)
 	$(COV_CC) $(LIB_FLAGS) -O0 $(COV_FLAGS) $(CPPFLAGS) -c $< -o $@
 
-$(COV)/unit: $(UNIT_DEPS) $(COV_OBJS) | cov-deps
+# UNIT_DEPS comes from mk/test.mk, read after this file: $$ (the Makefile's
+# .SECONDEXPANSION), or the test sources would not be prerequisites at all.
+$(COV)/unit: $$(UNIT_DEPS) $(COV_OBJS) | cov-deps
 	$(COV_CC) $(TEST_CFLAGS) -O0 -o $@ $(UNIT_MAIN) $(COV_OBJS) -fprofile-instr-generate -lm
 
 test-coverage: $(COV)/unit

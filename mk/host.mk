@@ -25,8 +25,8 @@ CANIO_OBJ := $(HOST_BUILD)/obj/canio.o
 REF_OBJ   := $(HOST_BUILD)/obj/reference.o
 
 # The telemetry module and generated LCM types come from mk/lcm.mk, which is
-# read after this file: its variables are expanded late ($$ + SECONDEXPANSION).
-.SECONDEXPANSION:
+# read after this file: its variables are expanded late ($$, the Makefile's
+# .SECONDEXPANSION).
 $(HOST_BUILD)/obj/versor_sim.o $(HOST_BUILD)/obj/versor_node.o: HOST_CFLAGS += $(TELEMETRY_CFLAGS)
 $(HOST_BUILD)/obj/versor_sim.o $(HOST_BUILD)/obj/versor_node.o: $$(LCMGEN_C_HDRS)
 
