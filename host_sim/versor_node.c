@@ -121,11 +121,12 @@ static void widen_counters(const vsr_node *node, node_stats *st)
 /* The VERSOR_HEALTH record: the widened totals, and what is not a library total. */
 static void fill_health(const vsr_node *node, node_stats *st, vsr_tel_health_rec *r)
 {
+    const vsr_node_health *h = vsr_node_get_health(node);
     widen_counters(node, st);
     *r = st->total;
     r->frames_received = (int64_t)st->socket_frames;   /* each one pushed: can.frames_rx, widened */
-    r->frames_pending = vsr_node_get_health(node)->can.frames_pending;   /* a gauge */
-    r->period_us = vsr_node_get_health(node)->period_us;                 /* a gauge */
+    r->frames_pending = h->can.frames_pending;          /* a gauge */
+    r->period_us = h->period_us;                        /* a gauge */
     r->kernel_drops = (int64_t)st->kernel_drops;
     r->worst_latency_us = (int64_t)st->lat_worst_us;
     r->mean_latency_us = st->lat_n ? (int64_t)(st->lat_sum_us / st->lat_n) : 0;

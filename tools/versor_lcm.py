@@ -214,6 +214,24 @@ def health_counters(h, node):
                           samples_left(h), diff)
 
 
+def recorded_health_checks(path, node):
+    """The checks of a node run's LCM recording at path against its exit report node, as
+    (ok, what) pairs: the log is readable and whole, it has a VERSOR_HEALTH, and the last one
+    passes health_account and health_counters. Returns (checks, the decoded VERSOR_HEALTH
+    messages)."""
+    rep, health, checks = LogReport(), [], []
+    try:
+        health = [m for _, ch, m in read_log(path, rep) if ch == CH_HEALTH and m is not None]
+    except Exception as e:   # a missing or unreadable log is a failure, not a traceback
+        checks.append((False, "the LCM recording is readable (%s)" % e))
+    checks.append((rep.problem() is None, "the LCM recording is whole (%s)" % rep.problem()))
+    if not health:
+        checks.append((False, "VERSOR_HEALTH was recorded"))
+    else:
+        checks += [health_account(health[-1], node), health_counters(health[-1], node)]
+    return checks, health
+
+
 LOG_SYNC = b"\xed\xa1\xda\x01"
 
 

@@ -64,9 +64,8 @@ for bus in classic fd; do
   for f in drop=0.02 corrupt=0.02 dup=0.02 reorder=0.02 burst=400,bursts=5 \
            drop=0.01,corrupt=0.01,dup=0.01,reorder=0.01,burst=300,bursts=3; do
     seed=$((seed + 1))
-    name="fault_${bus}_${f%%=*}"
-    case $f in *,corrupt*) name="fault_${bus}_all" ;; esac
-    rec=""; [ "$name" = "fault_${bus}_all" ] && rec=record   # recorded, as 1c
+    name="fault_${bus}_${f%%=*}" rec=""
+    case $f in *,corrupt*) name="fault_${bus}_all" rec=record ;; esac   # all: recorded, as 1c
     run "$name" "--scenario mixed --duration $dur --fast --seed $seed $b --fault $f" "" $rec
   done
 done

@@ -216,19 +216,12 @@ def lcm_health(name, n):
     """The recorded case's LCM log is whole and its last VERSOR_HEALTH closes both
     accounts and carries every counter of the node's exit report."""
     recorded.append(name)
-    rep, health = vl.LogReport(), []
-    try:
-        health = [m for _, ch, m in vl.read_log(os.path.join(out, name + ".lcmlog"), rep)
-                  if ch == vl.CH_HEALTH and m is not None]
-    except Exception as e:   # a missing or unreadable log is a failure, not a traceback
-        check(name, "the LCM recording is readable", False, f"({e})")
-        return
-    check(name, "the LCM recording is whole", rep.problem() is None, f"({rep.problem()})")
-    if not check(name, "VERSOR_HEALTH was recorded", bool(health)):
+    checks, health = vl.recorded_health_checks(os.path.join(out, name + ".lcmlog"), n)
+    for ok, what in checks:
+        check(name, what, ok)
+    if not health:
         return
     h = health[-1]
-    for ok, what in (vl.health_account(h, n), vl.health_counters(h, n)):
-        check(name, what, ok)
     lines.append(f"{name:24s} LCM: last of {len(health)} VERSOR_HEALTH = exit report, every field"
                  f" (samples_in {h.samples_in}, lost {h.samples_lost}, bridged {h.gaps_bridged},"
                  f" long gaps {h.gaps_long}, invalid periods {h.invalid_periods},"

@@ -137,24 +137,13 @@ for bus in ("classic", "fd"):
           d <= 1e-6, f"({d:.3g} rad)")
     st = n.get("node.status")
     check(bus, "final status valid", st == "valid", f"({st})")
-    # the frame account on LCM: the last VERSOR_HEALTH the node published
-    rep = vl.LogReport()
-    health = []
-    try:
-        health = [m for _, ch, m in vl.read_log(os.path.join(out, bus + ".lcmlog"), rep)
-                  if ch == vl.CH_HEALTH and m is not None]
-    except Exception as e:   # a missing or unreadable log is a failure, not a traceback
-        check(bus, "the LCM recording is readable", False, f"({e})")
-    check(bus, "the LCM recording is whole", rep.problem() is None, f"({rep.problem()})")
+    # the last VERSOR_HEALTH the node published: both accounts, every field = the exit report
+    checks, health = vl.recorded_health_checks(os.path.join(out, bus + ".lcmlog"), n)
+    for ok, what in checks:
+        check(bus, what, ok)
     account = "-"
     if health:
-        ok, what = vl.health_account(health[-1], n)
-        check(bus, what, ok)
-        account = "closes" if ok else "**does not close**"
-        ok2, what2 = vl.health_counters(health[-1], n)
-        check(bus, what2, ok2)
-    else:
-        check(bus, "VERSOR_HEALTH was recorded", False)
+        account = "closes" if vl.health_account(health[-1], n)[0] else "**does not close**"
     rows.append(
         f"| {bus} | {h.get('hostile.frames_sent')} in {h.get('hostile.bursts')} bursts of {h.get('hostile.burst_size')}"
         f" | {h.get('hostile.unknown_id')} / {n.get('node.unknown_id')}"
