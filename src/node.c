@@ -164,7 +164,8 @@ static uint64_t resync_gap_us(const vsr_node *n)
  * (32-bit when it fits, always for classic: one udiv, not __aeabi_uldivmod). */
 static uint64_t periods_in(uint64_t d, uint32_t per)
 {
-    return d < 0x80000000u ? (uint32_t)(d + per / 2u) / per : (d + per / 2u) / per;
+    if (d < 0x80000000u) return (uint32_t)(d + per / 2u) / per;
+    return d <= UINT64_MAX - per / 2u ? (d + per / 2u) / per : d / per;   /* FD time near 2^64: no wrap */
 }
 
 /* True when interval d is off period per by a factor of 2 or more. */
@@ -201,11 +202,12 @@ static void learn_period(vsr_node *n, uint32_t d)
  * period learned, not configured: while it is unknown (per 0) every one up
  * to 2^32 - 1 us is learned from, long gaps included (a sensor slower than
  * 10 Hz has nothing else); once learned, one off by a factor of 2 or more
- * is relearning evidence (a rate change below that is harmless: such
- * intervals are no gaps, and lost samples are still bridged by seq), and
- * any other starts the count over. Jitter of up to +-33 % about the true
- * period never relearns: the learned median is then above 2/3 of it. Out
- * of line: the caller's test keeps the steady stream off this path. */
+ * is relearning evidence (a rate change below that is not: its intervals
+ * are no gaps, though losses are still counted against the old period,
+ * node.h), and any other starts the count over. Jitter of up to +-33 %
+ * about the true period never relearns: the learned median is then above
+ * 2/3 of it. Out of line: the caller's test keeps the steady stream off
+ * this path. */
 VSR_NOINLINE static void learn_interval(vsr_node *n, uint64_t d, uint32_t per)
 {
     if (per == 0) { if (d <= 0xFFFFFFFFu) learn_period(n, (uint32_t)d); }
@@ -316,8 +318,9 @@ static bool seq_ahead(bool classic, uint32_t sd)
     return sd != 0u && sd < (classic ? 0x8000u : 0x80000000u);
 }
 
-/* No sample accepted for stale_us of host time: the timeline has gone quiet
- * (a host clock that went back restarts the wait). */
+/* No sample in time order (taken, or counted invalid) for stale_us of host
+ * time: the timeline has gone quiet (a host clock that went back restarts
+ * the wait). */
 static bool timeline_quiet(vsr_node *n, uint64_t rx)
 {
     if (rx < n->rx_ok) n->rx_ok = rx;
@@ -361,6 +364,7 @@ static void set_front(vsr_node *n, const vsr_imu_sample *s)
 static void live(vsr_node *n, uint64_t rx)
 {
     n->rx_last = rx;
+    n->rx_ok = rx;   /* the timeline is not quiet: old samples do not resync */
     n->stale = false;
 }
 
@@ -378,7 +382,6 @@ static void latch(vsr_node *n, const vsr_imu_sample *s, bool taken)
 static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t rx)
 {
     live(n, rx);
-    n->rx_ok = rx;
     n->t_prev = time_unwrap(n, classic, s->time_us);
     n->seq_prev = seq_unwrap(n, classic, s->seq);
     n->raw_prev = s->time_us;
@@ -454,8 +457,9 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
          * current time was a bogus jump ahead): then that run is the timeline.
          * A sample whose seq is already counted is an old sample of this
          * timeline (a late copy, a replay, a reordered one): it joins a run
-         * only once the timeline has accepted nothing for stale_us (a sensor
-         * that restarts falls silent first), so late copies never resync. */
+         * only once the timeline has taken or counted invalid nothing for
+         * stale_us (a sensor that restarts falls silent first), so late copies
+         * never resync. */
         bool joins = ahead || timeline_quiet(n, rx);
         if (joins) {
             uint64_t dc = 0;
@@ -590,7 +594,12 @@ static size_t drain(vsr_node *n, uint64_t rx)
         (void)vsr_can_asm_pop(&n->can, NULL);
         made += (size_t)(n->out_count - oc) + (n->h.output_overruns - ov);
     }
-    if (vsr_can_asm_pop_mag(&n->can, &m)) { n->has_mag = m.valid; n->mag_b = m.mag_b; n->mag_seq = m.seq; }
+    /* A late MAG frame counts for the newest sample in time order only: not
+     * for a dropped repeat, late copy or replay, nor for a sample a later one
+     * has overtaken (the reading would go back in time). */
+    if (vsr_can_asm_pop_mag(&n->can, &m) && m.seq == n->front_seq) {
+        n->has_mag = m.valid; n->mag_b = m.mag_b; n->mag_seq = m.seq;
+    }
     copy_can_stats(&n->h.can, vsr_can_asm_stats_get(&n->can));   /* live: a kept health pointer stays current */
     return made;
 }

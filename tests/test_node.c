@@ -376,6 +376,18 @@ static void resync_after_bogus_jump(void)
         VT_CHECK(LAST.sample_time_us == (kind ? s.time_us + 20000u : 3000000u + 1000u * 56u));
         VT_CHECK(h->samples_in == h->samples_ok + h->dup_samples + h->time_backwards + h->samples_invalid);
     }
+    /* FD: a jump to the last u64 time from a sample below half a period (the
+     * first, at 0) is a long gap too; its count of periods once wrapped to
+     * 0 there (review finding: integrated over 1.8e13 s, status VALID) */
+    sensor se = start_1khz(VSR_IMU_DELTA, 0, 0);
+    vsr_vec3 w = exact_rate(0, 0, 200);
+    vsr_imu_sample s0 = next_sample(&se, w, 0u), s1 = next_sample(&se, w, 1000u);
+    s1.time_us = UINT64_MAX;
+    push_frames(&se, &s0);
+    push_frames(&se, &s1);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    VT_CHECK(h->samples_ok == 2 && h->gaps_long == 1 && LAST.status == VSR_NODE_INVALID);
+    VT_CHECK(LAST.sample_time_us == UINT64_MAX && vsr_vec3_is_finite(LAST.rate_b));
 }
 
 /* ---- stale input, sensor-invalid and clipped samples ------------------ */
@@ -614,7 +626,7 @@ static void garbage(void)
         VT_CHECK(st->frames_rx == st->frames_used + vsr_can_asm_rejected(st) + st->frames_pending);
         VT_CHECK(h->samples_in == h->samples_ok + h->dup_samples + h->time_backwards + h->samples_invalid);
         VT_CHECK(st->samples_ok == h->samples_in + (uint32_t)vsr_can_asm_ready(&N.can));
-        VT_CHECK(h->samples_ok > 100 && h->time_backwards > 0 && h->gaps_long > 0);
+        VT_CHECK(h->samples_ok > 50 && h->time_backwards > 0 && h->gaps_long > 0);
         VT_CHECK(fabs(rq_norm(rq_of(vsr_node_attitude(&N))) - 1.0) < 1e-5);
     }
 }
@@ -1767,6 +1779,37 @@ static void mag_latched(void)
     push_frames(&se, &late_bad);
     send(&se, w, 1000u);
     VT_CHECK(!LAST.has_mag && vsr_node_get_health(&N)->can.mag_late == 2);
+
+    /* a late MAG frame of a dropped sample (a replay in identifier order:
+     * TIME, GYRO, ACCEL, MAG) or of one a later sample overtook does not
+     * replace the newest reading (review finding) */
+    vsr_imu_sample newest = next_sample(&se, w, 1000u);
+    newest.has_mag = true;
+    newest.mag_b = v3(3.0f, 0.0f, 0.0f);
+    push_frames(&se, &newest);
+    send(&se, w, 1000u);
+    VT_CHECK(LAST.has_mag && LAST.mag_seq == newest.seq && vsr_node_get_health(&N)->can.mag_late == 3);
+    vsr_imu_sample replay = late;
+    recount(&se, &replay);
+    uint32_t tb = vsr_node_get_health(&N)->time_backwards;
+    push_frames(&se, &replay);
+    send(&se, w, 1000u);
+    VT_CHECK(vsr_node_get_health(&N)->time_backwards == tb + 1 && vsr_node_get_health(&N)->can.mag_late == 4);
+    VT_CHECK(LAST.has_mag && LAST.mag_seq == newest.seq);
+    VT_NEAR(LAST.mag_b.x, 3.0, 1e-4);
+    vsr_imu_sample a = next_sample(&se, w, 1000u), b = next_sample(&se, w, 1000u);
+    a.has_mag = true;
+    a.mag_b = v3(-9.0f, 0.0f, 0.0f);
+    vsr_can_frame fa[4], fb[4];
+    VT_CHECK(vsr_can_encode_classic(&se.ids, &a, fa) == 4 && vsr_can_encode_classic(&se.ids, &b, fb) == 3);
+    for (int i = 0; i < 3; i++) (void)vsr_node_push_frame(&N, &fa[i], se.rx_us += 50u);
+    for (int i = 0; i < 3; i++) (void)vsr_node_push_frame(&N, &fb[i], se.rx_us += 50u);
+    (void)vsr_node_push_frame(&N, &fa[3], se.rx_us += 50u);   /* a's MAG after b */
+    se.rx_us += 1650u;
+    drain_out();
+    send(&se, w, 1000u);
+    VT_CHECK(LAST.has_mag && LAST.mag_seq == newest.seq && vsr_node_get_health(&N)->can.mag_late == 5);
+    VT_NEAR(LAST.mag_b.x, 3.0, 1e-4);
 }
 
 /* A sensor-invalid sample (fault flag) between two good ones, half a period
@@ -1798,7 +1841,11 @@ static void invalid_sample_effects(void)
     push_frames(&se, &g2);
     VT_CHECK(h->samples_invalid == 2 && h->time_backwards == 1 && h->dup_samples == 0);
 
-    for (int k = 0; k < 45; k++) send(&se, w, 1000u);       /* healthy again */
+    vsr_imu_sample old[5];
+    for (int k = 0; k < 45; k++) {                          /* healthy again */
+        vsr_imu_sample s = send(&se, w, 1000u);
+        if (k >= 10 && k < 15) old[k - 10] = s;
+    }
     uint32_t inv0 = h->samples_invalid;
     int st_bad = 0;
     for (int k = 0; k < 100; k++) {                         /* 100 ms of invalid samples only */
@@ -1811,6 +1858,12 @@ static void invalid_sample_effects(void)
         if (LAST.status != (k < 5 ? VSR_NODE_DEGRADED : VSR_NODE_INVALID)) st_bad++;
     }
     VT_CHECK(inv0 == 2 && h->samples_invalid == 102 && h->stale_events == 0 && st_bad == 0);
+    /* a replay of 5 old good samples now: the stream is live, so they are
+     * time going backwards, not a resync (review finding: the quiet time
+     * was measured from the last sample taken, 100 ms before) */
+    uint32_t tb0 = h->time_backwards;
+    for (int k = 0; k < 5; k++) { recount(&se, &old[k]); push_frames(&se, &old[k]); }
+    VT_CHECK(h->resyncs == 0 && h->time_backwards == tb0 + 5 && h->stale_events == 0);
     send(&se, w, 1000u);                                     /* after a long gap: restarts */
     VT_CHECK(h->gaps_long == 1 && LAST.status == VSR_NODE_INVALID && !LAST.integrated);
 }

@@ -8,7 +8,11 @@
  * Time comes from the sensor's timestamps, never from arrival times: the
  * integrator advances by the elapsed sensor time (the classic u32 us clock
  * unwrapped to u64, so the 71.6-minute wrap is invisible; a silence longer
- * than 2^31 us, 35.8 min, unwraps backwards: u32 time cannot tell). Duplicates are
+ * than 2^31 us, 35.8 min, unwraps backwards: u32 time cannot tell; so do
+ * more than 2^31 us of sensor-invalid samples only, the unwrap being
+ * measured from the last sample taken: their records' sample_time_us go
+ * back by 2^32 us, and the good samples after them are time going
+ * backwards until resync_n of them resync the stream). Duplicates are
  * dropped, time going backwards is rejected, gaps of up to bridge_max samples
  * are bridged (DEGRADED), longer gaps, resynchronisation and stale input make
  * the attitude INVALID until healthy_n healthy samples have passed. Every
@@ -56,9 +60,14 @@ typedef struct {
                                  of their own median (a sensor whose rate changed:
                                  period_changes). Until then the intervals of a sensor
                                  bridge_max + 1.5 or more times slower are long gaps;
-                                 a change by less than 2 is harmless (no gaps, losses
-                                 still bridged by seq), and jitter up to +-33 % never
-                                 relearns. A configured period is never relearned */
+                                 a change by less than 2 is never relearned and makes
+                                 no gaps of its own, but lost samples are still counted
+                                 against the old period (the smaller of the seq's and
+                                 the time's count): a faster sensor's losses can go
+                                 unbridged (FD: their increments are not held), and a
+                                 slower one's become a long gap at fewer than
+                                 bridge_max lost. Jitter up to +-33 % never relearns.
+                                 A configured period is never relearned */
     uint16_t bridge_max;      /* gaps of up to this many missing samples (by seq, capped by
                                  the elapsed time: jitter is no gap) are bridged, and up to
                                  this many sensor-invalid ones in a row; default 5 */
@@ -67,8 +76,9 @@ typedef struct {
                                  current time that make the node accept them as its new
                                  timeline (sensor reset, or a bogus jump ahead); default 5.
                                  Old samples (seq already counted, below) join such a run
-                                 only once the timeline has accepted nothing for stale_us:
-                                 late copies and replays never resync a live stream (but a
+                                 only once the timeline has taken or counted invalid
+                                 nothing for stale_us: late copies and replays never
+                                 resync a live stream (but a
                                  classic replay older than 2^15 samples is beyond the u16
                                  seq's window and looks like a restarted sensor) */
     uint32_t max_gap_us;      /* any interval longer than this is a long gap; 0 (default)
@@ -107,8 +117,10 @@ typedef struct {
     vsr_imu_sample sample;    /* the decoded sample (wire time_us/seq, raw flags) */
     bool     has_mag;         /* mag_b holds the newest magnetometer reading (of a sample
                                  in time order: dropped repeats and late copies do not
-                                 replace it). An invalid reading inside a sample keeps the
-                                 previous one; a late MAG frame marked invalid clears it */
+                                 replace it; a MAG frame that came late counts only while
+                                 its sample is the newest in time order). An invalid reading
+                                 inside a sample keeps the previous one; a late MAG frame
+                                 marked invalid clears it */
     vsr_vec3 mag_b;           /* uT; from this sample or a MAG frame that came late */
     uint32_t mag_seq;         /* wire seq of the sample the reading was latched with */
 } vsr_node_output;
@@ -129,8 +141,8 @@ typedef struct {
  * a repeat is dup_samples or time_backwards.
  * One exception, which the protocol cannot tell from a sensor that restarted
  * on its old timeline: resync_n mutually consistent old samples (seq and time
- * behind) that arrive after the timeline has accepted nothing for stale_us
- * are taken as the new timeline (resyncs), and the count restarts at the one
+ * behind) that arrive after the timeline has taken or counted invalid nothing
+ * for stale_us are taken as the new timeline (resyncs), and the count restarts at the one
  * taken: each seq from it to the newest counted before counts twice (once the
  * stream is past it again). Old samples arriving sooner never do this. */
 typedef struct {
@@ -179,7 +191,7 @@ typedef struct {
     uint16_t seq_raw_prev;
     uint32_t seq_prev;        /* ... unwrapped seq */
     uint64_t rx_last;         /* host time of the last sample */
-    uint64_t rx_ok;           /* host time of the last accepted sample */
+    uint64_t rx_ok;           /* host time of the last sample in time order (taken or invalid) */
     uint32_t learn[VSR_NODE_LEARN_N];   /* the intervals seen while learning, sorted */
     uint8_t  learn_n;
     uint16_t invalid_left, degraded_left;
