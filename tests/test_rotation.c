@@ -34,6 +34,24 @@ static void test_rotate(void)
     VT_NEAR(ex.x, 0, 4 * EPS); VT_NEAR(ex.y, 1, 4 * EPS); VT_NEAR(ex.z, 0, 4 * EPS);
     vsr_vec3 ez = vsr_quat_rotate(qz90, vsr_vec3_make(0, 0, 2));
     VT_NEAR(ez.x, 0, 0); VT_NEAR(ez.y, 0, 0); VT_NEAR(ez.z, 2, 2e-7);
+    /* the documented range: |v| up to FLT_MAX / 8 stays finite and exact
+     * (t = 2 u_v x v reaches 2 |v|; beyond FLT_MAX / 2 it can overflow) */
+    double wbig = 0;
+    int nonfinite = 0;
+    for (int n = 0; n < 2000; n++) {
+        vsr_quat u = draw_unit_quat(&r);
+        vsr_vec3 d = draw_unit_vec3(&r);
+        vsr_vec3 v = vsr_vec3_scale(d, 0x1p125f);
+        rq ru = rq_normalize(rq_of(u));
+        double nv = rv_norm(rv_of(v));
+        vsr_vec3 a = vsr_quat_rotate(u, v), b = vsr_quat_rotate_inv(u, v);
+        if (!vsr_vec3_is_finite(a) || !vsr_vec3_is_finite(b)) { nonfinite++; continue; }
+        ref_worst(&wbig, rv_dist(a, rq_rotate(ru, rv_of(v))) / nv / EPS);
+        ref_worst(&wbig, rv_dist(b, rq_rotate(rq_conj(ru), rv_of(v))) / nv / EPS);
+    }
+    vt_measure("rotate_err_at_flt_max_over_8", wbig, "eps rel to norm(v)");
+    VT_CHECK(nonfinite == 0);
+    VT_LE(wbig, 6);
 }
 
 /* Seed 3.4, Figures 2a/2b: three 90 deg rotations about x, y, z.

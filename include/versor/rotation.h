@@ -42,7 +42,10 @@
 /* v_a = u v_b u^-1 (seed 3.3), u = q_ab unit. As t = 2 u_v x v,
  * v' = v + w t + u_v x t: 15 multiply-adds. The form assumes |u| = 1: a
  * non-unit u gives v + |u|^2 (R v - v), R the rotation of u / |u| (not
- * R v = u v u^-1, nor u v conj(u) = |u|^2 R v): normalise first. */
+ * R v = u v u^-1, nor u v conj(u) = |u|^2 R v): normalise first. Finite
+ * and exact for |v| up to FLT_MAX / 8 (2^125); t reaches 2 |v|, so above
+ * about FLT_MAX / 2 the result can be Inf or NaN (vsr_mat3_mul_vec3 of
+ * vsr_quat_to_mat3(u) is not). */
 VSR_INLINE vsr_vec3 vsr_quat_rotate(vsr_quat u, vsr_vec3 v)
 {
 #if defined(VSR_ASM_M_FMA)
@@ -56,7 +59,7 @@ VSR_INLINE vsr_vec3 vsr_quat_rotate(vsr_quat u, vsr_vec3 v)
 }
 
 /* v_b = u^-1 v_a u, the inverse rotation, u = q_ab unit: with conj(u),
- * v - w t + u_v x t for the same t. */
+ * v - w t + u_v x t for the same t (the same range: |v| up to FLT_MAX / 8). */
 VSR_INLINE vsr_vec3 vsr_quat_rotate_inv(vsr_quat u, vsr_vec3 v)
 {
 #if defined(VSR_ASM_M_FMA)
