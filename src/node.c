@@ -302,14 +302,15 @@ static uint32_t seq_unwrap(const vsr_node *n, bool classic, uint32_t raw)
 }
 
 /* The unwrapped time of wire time raw (classic: signed 32-bit distance from
- * the previous; FD as is). Never below zero. */
+ * the newest sample taken or counted invalid, so that a long run of invalid
+ * ones unwraps too; FD as is). Never below zero. */
 static uint64_t time_unwrap(const vsr_node *n, bool classic, uint64_t raw)
 {
     if (!n->have_prev || !classic) return raw;
-    uint32_t d = (uint32_t)((raw - n->raw_prev) & 0xFFFFFFFFu);
-    if (!(d & 0x80000000u)) return n->t_prev + d;
+    uint32_t d = (uint32_t)((raw - n->front_raw) & 0xFFFFFFFFu);
+    if (!(d & 0x80000000u)) return n->front_t + d;
     uint32_t back = (uint32_t)(0u - d);
-    return n->t_prev >= back ? n->t_prev - back : raw;
+    return n->front_t >= back ? n->front_t - back : raw;
 }
 
 /* True when wire seq distance sd (mod 2^16 classic, 2^32 FD) is ahead. */
@@ -352,9 +353,10 @@ static void books_take(vsr_node *n, uint32_t q)
 }
 
 /* The newest sample taken or counted invalid: later ones must be after it. */
-static void set_front(vsr_node *n, const vsr_imu_sample *s)
+static void set_front(vsr_node *n, const vsr_imu_sample *s, uint64_t t)
 {
     n->front_raw = s->time_us;
+    n->front_t = t;
     n->front_seq = s->seq;
 }
 
@@ -389,7 +391,7 @@ static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t
     n->have_prev = true;
     n->cand = false;
     n->invalid_run = 0;
-    set_front(n, s);
+    set_front(n, s, n->t_prev);
     latch(n, s, true);
 }
 
@@ -420,7 +422,10 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         n->h.samples_invalid++;
         if (ahead) books_take(n, q);
         live(n, rx);
-        set_front(n, s);
+        uint64_t t = time_unwrap(n, classic, s->time_us);
+        if (classic && n->have_prev && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->front_raw & 0xFFFFFFFFu))
+            n->h.time_wraps++;   /* unwrapped from here on: counted as it passes */
+        set_front(n, s, t);
         latch(n, s, false);
         /* More than bridge_max in a row: the attitude is not propagated over
          * that long (the next good sample comes after a long gap) */
@@ -428,7 +433,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         if (n->invalid_run > n->cfg.bridge_max) mark_invalid(n);
         else mark_degraded(n);
         settle_status(n, false);
-        emit_record(n, s, done, time_unwrap(n, classic, s->time_us), q, 0.0f, 0, false);
+        emit_record(n, s, done, t, q, 0.0f, 0, false);
         return;
     }
     if (!n->have_prev && fresh) {
@@ -446,7 +451,12 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     uint32_t sd = 0;
     bool after = false;
     if (n->have_prev) {
-        after = time_after(classic, n->raw_prev, s->time_us, &d) && fresh;
+        /* Fresh (after the newest sample taken or counted invalid, itself at
+         * or after the current one): after the current one, by the unwrapped
+         * time, since sensor-invalid samples may have run for 2^31 us or more
+         * since it. Otherwise d == 0 marks the current time again. */
+        if (fresh) { after = true; d = time_unwrap(n, classic, s->time_us) - n->t_prev; }
+        else (void)time_after(classic, n->raw_prev, s->time_us, &d);
         sd = (s->seq - (classic ? n->seq_raw_prev : n->seq_prev)) & (classic ? 0xFFFFu : 0xFFFFFFFFu);
     }
 
@@ -516,7 +526,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
      * call: rate_changed takes none of those (per 0: none is steady). */
     bool steady = d - ((uint64_t)(per / 2u) + 1u) < per && n->learn_n == 0;
     if (sd == 1u && next && !steady && n->cfg.period_us == 0) learn_interval(n, d, per);
-    if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->raw_prev & 0xFFFFFFFFu)) n->h.time_wraps++;
+    if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->front_raw & 0xFFFFFFFFu)) n->h.time_wraps++;
     advance(n, s, classic, rx);
 
     float dt_s = interval_s(n, d);

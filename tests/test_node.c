@@ -1868,6 +1868,45 @@ static void invalid_sample_effects(void)
     VT_CHECK(h->gaps_long == 1 && LAST.status == VSR_NODE_INVALID && !LAST.integrated);
 }
 
+/* Classic: sensor-invalid samples only for 40 minutes, across the u32 wrap
+ * and longer than 2^31 us: their records' time still unwraps forward, the
+ * wrap is counted once, and the first good sample after them is a long gap
+ * on the same timeline (review finding: the unwrap was measured from the
+ * last sample taken, so the records went back by 2^32 us and the good
+ * samples after them were time going backwards until they resynced). */
+static void long_invalid_run_unwraps(void)
+{
+    sensor se = start_1khz(VSR_IMU_RATE, 3000000000u, 0);
+    vsr_vec3 w = exact_rate(1, 1, 1);
+    for (int k = 0; k < 40; k++) send(&se, w, 1000u);
+    const vsr_node_health *h = vsr_node_get_health(&N);
+    int back = 0;
+    uint64_t prev_t = LAST.sample_time_us;
+    for (int k = 0; k < 24000; k++) {                        /* 100 ms apart: 2400 s */
+        vsr_imu_sample x = next_sample(&se, w, 100000u);
+        x.flags = VSR_IMU_F_FAULT;
+        push_frames(&se, &x);
+        if (LAST.sample_time_us != se.t_us || LAST.sample_time_us <= prev_t) back++;
+        prev_t = LAST.sample_time_us;
+    }
+    VT_CHECK(back == 0 && h->samples_invalid == 24000 && h->time_wraps == 1 && h->stale_events == 0);
+    vsr_imu_sample g = send(&se, w, 1000u);
+    VT_CHECK(LAST.seq == g.seq && LAST.sample_time_us == se.t_us && !LAST.integrated);
+    VT_CHECK(h->gaps_long == 1 && h->time_backwards == 0 && h->resyncs == 0 && h->time_wraps == 1);
+    for (int k = 0; k < 20; k++) send(&se, w, 1000u);
+    VT_CHECK(LAST.status == VSR_NODE_DEGRADED && LAST.sample_time_us == se.t_us && h->samples_ok == 61);   /* INVALID counted down first */
+    /* the newest sample's seq again (under a new frame counter): at its time
+     * a repeat, at an earlier one time going backwards */
+    vsr_imu_sample c = LAST.sample;
+    recount(&se, &c);
+    push_frames(&se, &c);
+    VT_CHECK(h->dup_samples == 1 && h->time_backwards == 0);
+    c.time_us -= 500u;
+    recount(&se, &c);
+    push_frames(&se, &c);
+    VT_CHECK(h->dup_samples == 1 && h->time_backwards == 1);
+}
+
 /* The first sample taken may not be after the invalid ones before it: one
  * older than them is rejected (no timeline yet to integrate on). */
 static void first_good_behind_invalid(void)
@@ -2181,6 +2220,7 @@ void suite_node(void)
     mag_latched();
     latch_paths();
     invalid_sample_effects();
+    long_invalid_run_unwraps();
     first_good_behind_invalid();
     att_rejected_counted();
     clipped_degrades();

@@ -8,11 +8,8 @@
  * Time comes from the sensor's timestamps, never from arrival times: the
  * integrator advances by the elapsed sensor time (the classic u32 us clock
  * unwrapped to u64, so the 71.6-minute wrap is invisible; a silence longer
- * than 2^31 us, 35.8 min, unwraps backwards: u32 time cannot tell; so do
- * more than 2^31 us of sensor-invalid samples only, the unwrap being
- * measured from the last sample taken: their records' sample_time_us go
- * back by 2^32 us, and the good samples after them are time going
- * backwards until resync_n of them resync the stream). Duplicates are
+ * than 2^31 us, 35.8 min, unwraps backwards: u32 time cannot tell; a
+ * stream of sensor-invalid samples is no silence, however long). Duplicates are
  * dropped, time going backwards is rejected, gaps of up to bridge_max samples
  * are bridged (DEGRADED), longer gaps, resynchronisation and stale input make
  * the attitude INVALID until healthy_n healthy samples have passed. Every
@@ -199,6 +196,7 @@ typedef struct {
     bool     have_top;
     uint32_t seq_top;         /* the books: every seq up to this one is counted once */
     uint64_t front_raw;       /* the newest sample taken or counted invalid: wire time */
+    uint64_t front_t;         /* ... unwrapped (classic time unwraps from it) */
     uint32_t front_seq;       /* ... and wire seq */
     bool     cand;            /* resync candidate timeline */
     uint64_t cand_raw;
