@@ -1,5 +1,6 @@
 /* Interpolation: slerp against the double reference, its corners, nlerp, and
  * the seed's 4.5 construction. */
+#include <float.h>
 #include "vt.h"
 #include "ref.h"
 
@@ -47,6 +48,15 @@ static void test_slerp_extrapolate(void)
     }
     vt_measure("slerp_extrapolate_err", worst, "eps (1 + |t|)");
     VT_LE(worst, 8);
+    /* interp.h: a t whose angle t th overflows gives the identity (a unit,
+     * finite result however large t is); 2e38 still extrapolates */
+    vsr_quat a = vsr_quat_normalize(vsr_quat_make(0.3f, -0.5f, 0.7f, 0.1f));
+    vsr_quat b = vsr_quat_normalize(vsr_quat_make(-0.2f, 0.4f, 0.1f, 0.9f));
+    vsr_quat big = vsr_quat_slerp(a, b, FLT_MAX), nbig = vsr_quat_slerp(a, b, -FLT_MAX);
+    VT_CHECK(big.w == 1.0f && big.x == 0.0f && big.y == 0.0f && big.z == 0.0f);
+    VT_CHECK(nbig.w == 1.0f && nbig.x == 0.0f && nbig.y == 0.0f && nbig.z == 0.0f);
+    vsr_quat two = vsr_quat_slerp(a, b, 2e38f);
+    VT_CHECK(vsr_quat_is_finite(two) && fabs(rq_norm(rq_of(two)) - 1.0) < 4 * EPS && two.w != 1.0f);
 }
 
 static void test_slerp_corners(void)

@@ -8,7 +8,8 @@
  * shorter arc (b is negated when a.b < 0), constant angular rate in t.
  * Unit result for any finite inputs (they are normalised); t outside [0, 1]
  * extrapolates at the same rate (error about (1 + |t|) eps: the inputs'
- * rounding is carried |t| times). Nearly equal inputs use a series,
+ * rounding is carried |t| times; a t whose angle t th overflows, |t| near
+ * FLT_MAX, gives the identity). Nearly equal inputs use a series,
  * antipodal ones (b = -a) give a. Non-finite input -> identity. */
 vsr_quat vsr_quat_slerp(vsr_quat a, vsr_quat b, float t);
 
