@@ -142,10 +142,56 @@ static void give_up(vsr_can_asm *a, vsr_can_slot *s)
     s->used = 0;
 }
 
+/* A partial slot opened before s was is stale once s leaves. It is for a
+ * later counter (release() lets s go only when no partial slot has a
+ * smaller key), and a sample does not start after frames of a later one:
+ * only the next sample's frames overtake the current one (within a sample
+ * frames may come in any order). Its frames are copies delayed past
+ * timeout_us, or of a sample given up; left there, the next sample with its
+ * counter would take them for its own (review finding: its TIME frame
+ * lost, even its seq). They count in incomplete_frames (dropped after they
+ * were taken, as a given-up sample's are; they belong to no sample, so
+ * incomplete_samples does not count them). */
+static void drop_stale(vsr_can_asm *a, const vsr_can_slot *s)
+{
+    for (unsigned i = 0; i < VSR_CAN_ASM_SLOTS; i++) {
+        vsr_can_slot *x = &a->slot[i];
+        if (x->used && x != s && !slot_complete(x) && x->first_rx_us < s->first_rx_us) {
+            a->st.incomplete_frames += x->nframes;
+            x->used = 0;
+        }
+    }
+}
+
+/* The same test when a TIME frame comes for slot s of data frames alone: a
+ * sample with a smaller counter that started after s's frames came makes
+ * them stale (the sample before this one lost its TIME frame, say). */
+static bool stale_before_time(const vsr_can_asm *a, const vsr_can_slot *s)
+{
+    unsigned ks = key_of(a, s->s.counter);
+    for (unsigned i = 0; i < VSR_CAN_ASM_SLOTS; i++) {
+        const vsr_can_slot *x = &a->slot[i];
+        if (x->used && x->first_rx_us > s->first_rx_us && key_of(a, x->s.counter) < ks) return true;
+    }
+    return false;
+}
+
 static void emit_slot(vsr_can_asm *a, vsr_can_slot *s, uint64_t now)
 {
+    drop_stale(a, s);
     emit(a, &s->s, s->mask, s->nframes, s->done_rx_us, now);
     s->used = 0;
+}
+
+/* The partial slots before s (a smaller key) are given up: s leaves out of
+ * turn, and they would come after it. */
+static void give_up_before(vsr_can_asm *a, const vsr_can_slot *s)
+{
+    unsigned ks = key_of(a, s->s.counter);
+    for (unsigned i = 0; i < VSR_CAN_ASM_SLOTS; i++) {
+        vsr_can_slot *x = &a->slot[i];
+        if (x->used && !slot_complete(x) && key_of(a, x->s.counter) < ks) give_up(a, x);
+    }
 }
 
 /* Releases completed slots in key order; a partial slot with a smaller key
@@ -326,11 +372,17 @@ static vsr_can_result push_classic(vsr_can_asm *a, const vsr_can_msg *m, uint64_
 {
     uint8_t bit = (uint8_t)(1u << m->type);
     vsr_can_slot *s = find_slot(a, m->counter);
+    if (s != NULL && m->type == VSR_CAN_MSG_TIME && !(s->mask & bit) && stale_before_time(a, s)) {
+        a->st.incomplete_frames += s->nframes;   /* drop_stale's case: not this sample's frames */
+        s->used = 0;
+        s = NULL;
+    }
     if (s != NULL && (s->mask & bit)) {
         /* The same counter again: a repeat, unless a TIME frame with a new seq
          * starts another sample with this counter (the old one is over). */
         if (m->type != VSR_CAN_MSG_TIME || m->seq == s->s.seq) { a->st.duplicates++; return VSR_CAN_E_DUPLICATE; }
-        if (slot_complete(s)) emit_slot(a, s, now); else give_up(a, s);
+        if (slot_complete(s)) { give_up_before(a, s); release(a, now); }   /* s leaves, in counter order */
+        else give_up(a, s);
         s = NULL;
     }
     if (s == NULL) {

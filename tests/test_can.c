@@ -1242,19 +1242,19 @@ static void asm_slot_pressure_stale(void)
     frames_of(101, 1, false, live);
     push_range(live, 0, 2, 104);                                 /* TIME, GYRO of the live sample */
     push_range(stale[3], 0, 1, 105);                             /* counter 8: the counter-5 slot goes */
-    push_range(live, 2, 3, 106);                                 /* ACCEL: complete */
     const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
-    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 101u);
-    VT_CHECK(st->incomplete_samples == 1 && st->incomplete_frames == 1 && st->frames_pending == 3 && balanced(st));
+    VT_CHECK(st->incomplete_samples == 1 && st->incomplete_frames == 1 && st->frames_pending == 5);
     /* the oldest wherever its slot: counter 8 reused the first slot, so the
-     * counter-6 slot goes; then counter 7 completes, not held back by 6 */
-    vsr_can_frame s9[4], s10[4];
+     * counter-6 slot goes */
+    vsr_can_frame s9[4];
     frames_of(86, 9, false, s9);
-    frames_of(85, 10, false, s10);
-    push_range(s9, 0, 1, 107);                                   /* the live sample's free slot */
-    push_range(s10, 0, 1, 108);
-    push_range(stale[2], 1, 3, 109);
-    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 88u && st->incomplete_samples == 2);
+    push_range(s9, 0, 1, 106);
+    VT_CHECK(st->incomplete_samples == 2 && st->incomplete_frames == 2 && st->frames_pending == 5);
+    /* the live sample completes and leaves: counter 7's slot, opened before
+     * it, is stale (drop_stale), 8's and 9's, opened after, stay */
+    push_range(live, 2, 3, 107);
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 101u);
+    VT_CHECK(st->incomplete_samples == 2 && st->incomplete_frames == 3 && st->duplicates == 0 && st->frames_pending == 2 && balanced(st));
 
     /* started at the same time: the smaller key goes, wherever its slot */
     vsr_can_frame g[6][4];
@@ -1297,8 +1297,178 @@ static void asm_slot_pressure_keeps_order(void)
     VT_CHECK(pop_seqs(seqs, 8) == 3 && seqs[0] == 3u && seqs[2] == 5u && balanced(st));
 }
 
+/* A 1 kHz classic stream (frames_of: gyro.x = 0.01 seq) with one GYRO copy
+ * (of sample 20) pushed after sample `after` at host time t_copy; sample 20
+ * loses its ACCEL when lose20. Returns the samples popped whose gyro is not
+ * their own (0: none mixed), and how many samples came out (*n). */
+static int stream_with_stale_copy(int after, uint64_t t_copy, bool lose20, int *n)
+{
+    vsr_can_frame f[40][4];
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    for (int k = 0; k < 40; k++) frames_of((uint32_t)k, (uint8_t)(k % 15), false, f[k]);
+    int mixed = 0;
+    *n = 0;
+    for (int k = 0; k < 40; k++) {
+        uint64_t t0 = 1000000u + 1000u * (uint64_t)k;
+        for (int i = 0; i < 3; i++)
+            if (!(lose20 && k == 20 && i == 2)) (void)vsr_can_asm_push(&A, &f[k][i], t0 + 50u * (uint64_t)i);
+        if (k == after) (void)vsr_can_asm_push(&A, &f[20][1], t_copy);
+        vsr_imu_sample o;
+        while (vsr_can_asm_pop(&A, &o)) { (*n)++; if (fabsf(o.gyro_b.x - 0.01f * (float)o.seq) > 1e-3f) mixed++; }
+    }
+    return mixed;
+}
+
+/* A GYRO copy that no recent sample catches (delayed past timeout_us, or of
+ * a sample given up) opens a slot of its own; a sample does not start after
+ * a later one's frames, so once an earlier sample leaves, that slot is
+ * stale: its frame is a duplicate. Before (review finding) the next sample
+ * with its counter took the copy's gyro for its own, and its own GYRO was
+ * dropped as the duplicate. */
+static void asm_stale_copy_never_joins(void)
+{
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    int n = 0;
+    /* 12.5 ms late, after sample 32 (counter 5 lands 3 ahead of 32's) */
+    VT_CHECK(stream_with_stale_copy(32, 1032500u, false, &n) == 0 && n == 40);
+    VT_CHECK(st->incomplete_frames == 1 && st->incomplete_samples == 0 && st->frames_pending == 0 && balanced(st));
+    /* 10.5, 11.5 and 13.5 ms late: 5, 4 and 2 ahead */
+    VT_CHECK(stream_with_stale_copy(30, 1030500u, false, &n) == 0 && n == 40 && st->incomplete_frames == 1);
+    VT_CHECK(stream_with_stale_copy(31, 1031500u, false, &n) == 0 && n == 40 && st->incomplete_frames == 1);
+    VT_CHECK(stream_with_stale_copy(33, 1033500u, false, &n) == 0 && n == 40 && st->incomplete_frames == 1 && balanced(st));
+    /* sample 20 given up (its ACCEL lost), its GYRO again 6 ms later */
+    VT_CHECK(stream_with_stale_copy(26, 1026000u, true, &n) == 0 && n == 39);
+    VT_CHECK(st->incomplete_frames == 3 && st->incomplete_samples == 1 && st->frames_pending == 0 && balanced(st));
+}
+
+/* The TIME frame of a sample whose slot holds data frames alone: they are
+ * stale when a sample before it (a smaller counter) started after them
+ * (stale_before_time), wherever that one's slot; not when it started before
+ * (the next sample's frames overtaking the current one) nor at the same
+ * host time (the order is unknown: the frames stay). */
+static void asm_stale_before_time(void)
+{
+    vsr_can_frame f0[4], f1[4], f2[4], old[4];
+    uint32_t seqs[8];
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    frames_of(10, 0, false, f0);
+    frames_of(11, 1, false, f1);
+    frames_of(12, 2, false, f2);
+    frames_of(97, 2, false, old);                                /* counter 2, 15 samples before 12 */
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f0, 0, 1, 100);                                   /* 10 opens slot 0 */
+    push_range(old, 1, 2, 101);                                  /* a stale GYRO with counter 2: slot 1 */
+    push_range(f0, 1, 3, 102);                                   /* 10 leaves: slot 0 free */
+    push_range(f1, 1, 3, 103);                                   /* 11, its TIME lost: slot 0, after it */
+    push_range(f2, 0, 3, 104);                                   /* 12's TIME: the stale GYRO goes */
+    VT_CHECK(st->incomplete_frames == 1 && st->incomplete_samples == 0 && st->duplicates == 0);
+    (void)vsr_can_asm_poll(&A, 20000u);                          /* 11 times out, 12 leaves */
+    vsr_imu_sample o;
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.seq == 10u);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.seq == 12u && fabsf(o.gyro_b.x - 0.12f) < 1e-3f);   /* its own gyro */
+    VT_CHECK(st->incomplete_samples == 1 && vsr_can_asm_ready(&A) == 0 && balanced(st));
+
+    /* the next sample's GYRO first, while the current one assembles: kept */
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f0, 0, 3, 100);
+    (void)pop_seqs(NULL, 0);
+    push_range(f1, 0, 2, 101);                                   /* 11 assembling */
+    push_range(f2, 1, 2, 102);                                   /* 12's GYRO overtakes */
+    push_range(f2, 0, 1, 103);                                   /* 12's TIME joins it */
+    push_range(f1, 2, 3, 104);
+    push_range(f2, 2, 3, 105);
+    VT_CHECK(pop_seqs(seqs, 8) == 2 && seqs[0] == 11u && seqs[1] == 12u && st->incomplete_frames == 0 && balanced(st));
+
+    /* a sample before it started at the same host time as the data frames */
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f0, 0, 3, 100);
+    (void)pop_seqs(NULL, 0);
+    push_range(f2, 1, 2, 101);                                   /* 12's GYRO ... */
+    push_range(f1, 1, 3, 101);                                   /* ... and 11's data, TIME lost, at once */
+    push_range(f2, 0, 1, 102);
+    push_range(f2, 2, 3, 103);
+    VT_CHECK(st->incomplete_frames == 0 && vsr_can_asm_peek(&A) == NULL);   /* 12 complete, held behind 11 */
+    (void)vsr_can_asm_poll(&A, 20000u);
+    VT_CHECK(vsr_can_asm_pop(&A, &o) && o.seq == 12u && fabsf(o.gyro_b.x - 0.12f) < 1e-3f && st->incomplete_samples == 1);
+
+    /* a new sample with a held one's counter, the slots full: the held one
+     * leaves first (release), so no partial slot is pushed out */
+    vsr_can_frame f3[4], f4[4], f5[4], g2[4];
+    frames_of(13, 3, false, f3);
+    frames_of(14, 4, false, f4);
+    frames_of(15, 5, false, f5);
+    frames_of(27, 2, false, g2);
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(f0, 0, 3, 100);
+    (void)pop_seqs(NULL, 0);
+    push_range(f1, 0, 1, 101);                                   /* 11 partial */
+    push_range(f2, 0, 3, 102);                                   /* 12 complete, held */
+    push_range(f4, 0, 1, 103);
+    push_range(f5, 0, 1, 104);                                   /* four slots in use */
+    push_range(g2, 0, 1, 105);                                   /* counter 2 again: 11 goes, 12 leaves */
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 12u && st->incomplete_samples == 1 && st->frames_pending == 3);
+    (void)f3;
+}
+
+/* 20 000 samples at 1 kHz in wire order, 1 % of the frames lost and 2 % of
+ * them copied with a delay of up to 13.5 periods (beyond timeout_us, but
+ * less than the 15 of the counter's cycle less the next sample's lead):
+ * every sample out is whole, its own frames only, in seq order. Before the
+ * review fixes about 1 in 2000 took a copy's reading. */
+static void asm_copies_never_mix(void)
+{
+    enum { NS = 20000, MAXC = 64 };
+    static struct { vsr_can_frame f; uint64_t t; } cp[MAXC];   /* copies not yet sent */
+    int ncp = 0, mixed = 0, order = 0, out = 0, dropped_copies = 0;
+    long last = -1;
+    vt_rng r = vt_rng_make(71);
+    vsr_can_ids ids = vsr_can_ids_default();
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    for (int k = 0; k <= NS; k++) {
+        vsr_imu_sample s = vsr_imu_sample_default(VSR_IMU_RATE);
+        s.seq = (uint32_t)k; s.counter = (uint8_t)(k % 15); s.time_us = 1000u * (uint64_t)k;
+        s.gyro_b = v3((float)(k % 3000) * VSR_CAN_GYRO_LSB, 0.0f, 0.0f);
+        s.accel_b = v3((float)(k % 3000) * VSR_CAN_ACCEL_LSB, 0.0f, 0.0f);
+        vsr_can_frame f[4];
+        size_t nf = k < NS ? vsr_can_encode_classic(&ids, &s, f) : 0u;
+        for (size_t i = 0; i <= nf; i++) {
+            /* the bus in time order: the copies due before this frame, the
+             * earliest first, then the frame (after the last: every copy) */
+            uint64_t t = i < nf ? 1000000u + 1000u * (uint64_t)k + 50u * i : UINT64_MAX;
+            for (;;) {
+                int m = -1;
+                for (int c = 0; c < ncp; c++) if (cp[c].t <= t && (m < 0 || cp[c].t < cp[m].t)) m = c;
+                if (m < 0) break;
+                (void)vsr_can_asm_push(&A, &cp[m].f, cp[m].t);
+                cp[m] = cp[--ncp];
+            }
+            if (i == nf) break;
+            if (vt_rng_u64(&r) % 100u != 0u) (void)vsr_can_asm_push(&A, &f[i], t);   /* 1 % lost */
+            if (vt_rng_u64(&r) % 50u == 0u) {                                      /* 2 % copied */
+                if (ncp < MAXC) { cp[ncp].f = f[i]; cp[ncp].t = t + 1u + vt_rng_u64(&r) % 13500u; ncp++; }
+                else dropped_copies++;
+            }
+            vsr_imu_sample o;
+            while (vsr_can_asm_pop(&A, &o)) {
+                long q = (long)(o.time_us / 1000u);
+                int g = (int)lroundf(o.gyro_b.x / VSR_CAN_GYRO_LSB), ac = (int)lroundf(o.accel_b.x / VSR_CAN_ACCEL_LSB);
+                if (o.seq != (uint32_t)q || g != (int)(q % 3000) || ac != (int)(q % 3000)) mixed++;
+                if (q <= last) order++;
+                last = q;
+                out++;
+            }
+        }
+    }
+    (void)vsr_can_asm_poll(&A, UINT64_MAX / 2u);
+    const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
+    vt_measure("asm_copies_mixed", (double)mixed, "samples of 20000 (1 % frames lost, 2 % copied up to 13.5 periods late)");
+    VT_CHECK(dropped_copies == 0 && st->duplicates > 500u && st->incomplete_frames > 100u);
+    VT_CHECK(mixed == 0 && order == 0 && out > NS * 9 / 10 && balanced(st));
+}
+
 /* A TIME frame with a new seq for a counter whose slot is in use ends that
- * sample: emitted if complete (here held back), given up if not. */
+ * sample: emitted if complete (here held back: the partial sample before it
+ * is given up, so the output stays in counter order), given up if not. */
 static void asm_new_sample_same_counter(void)
 {
     vsr_can_frame a[4], b[4], b2[4];
@@ -1310,12 +1480,34 @@ static void asm_new_sample_same_counter(void)
     push_range(b, 0, 3, 110);                                    /* complete, held behind 1 */
     push_range(b2, 0, 1, 120);
     const vsr_can_asm_stats *st = vsr_can_asm_stats_get(&A);
-    VT_CHECK(st->samples_ok == 1 && st->incomplete_samples == 0 && vsr_can_asm_ready(&A) == 1);
+    VT_CHECK(st->samples_ok == 1 && st->incomplete_samples == 1 && vsr_can_asm_ready(&A) == 1);
+    /* the rest of 1 now is too late: 1 never comes out after 2 (review
+     * finding: it was, a counter jump of 14); its frames wait as a partial
+     * sample and hold 20 back until they time out */
+    push_range(a, 1, 3, 130);
+    push_range(b2, 1, 3, 140);
+    uint32_t seqs[8];
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 2u);
+    (void)vsr_can_asm_poll(&A, 100000u);
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 20u && st->incomplete_samples == 2 && st->counter_jumps == 1);
+    VT_CHECK(st->samples_ok == 2 && st->frames_pending == 0 && balanced(st));
 
     VT_CHECK(vsr_can_asm_init(&A, NULL));
     push_range(b, 0, 2, 110);                                    /* partial */
     push_range(b2, 0, 1, 120);
     VT_CHECK(st->samples_ok == 0 && st->incomplete_samples == 1 && st->incomplete_frames == 2 && balanced(st));
+
+    /* only the partial samples before it go: one after it stays */
+    vsr_can_frame c[4];
+    frames_of(3, 3, false, c);
+    VT_CHECK(vsr_can_asm_init(&A, NULL));
+    push_range(a, 0, 1, 100);
+    push_range(b, 0, 3, 110);
+    push_range(c, 0, 1, 115);
+    push_range(b2, 0, 1, 120);
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 2u && st->incomplete_samples == 1 && st->frames_pending == 2);
+    push_range(c, 1, 3, 130);
+    VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 3u && balanced(st));
 }
 
 /* A slot is reset for each sample: clip bits and a MAG reading of the
@@ -1484,6 +1676,9 @@ void suite_can(void)
     asm_slot_pressure_stale();
     asm_slot_pressure_keeps_order();
     asm_new_sample_same_counter();
+    asm_stale_copy_never_joins();
+    asm_stale_before_time();
+    asm_copies_never_mix();
     asm_slot_starts_clean();
     asm_key_order();
     asm_late_mag_patch();

@@ -270,7 +270,8 @@ typedef struct {
     uint32_t bad_crc;            /* CRC mismatch */
     uint32_t bad_counter;        /* classic counter 15 */
     uint32_t duplicates;         /* a frame type repeated for one counter (repeated counter) */
-    uint32_t incomplete_frames;  /* frames of samples given up (never completed) */
+    uint32_t incomplete_frames;  /* frames of samples given up (never completed), and stale
+                                    copies dropped after they were taken (docs/can.md) */
     uint32_t incomplete_samples; /* samples given up */
     uint32_t samples_ok;         /* samples completed and emitted */
     uint32_t counter_jumps;      /* emitted sample's counter is not the previous + 1 */
