@@ -100,7 +100,10 @@ void vsr_att_add_dtheta(vsr_att *s, vsr_vec3 dtheta);
  * only ratios of durations enter, so subnormal to FLT_MAX durations work):
  * for integration intervals that jitter. CONING2 then uses T^2/(6 h1 h2) for
  * the 2/3, CONING3 the jitter-aware weights (see src/att.c), RK4 the linear
- * rate of unequal samples; the rounding of the update is compensated as on
+ * rate of unequal samples, each while neighbouring durations are within a
+ * factor 8 of each other (RECON_RATIO; beyond, the equal-duration weights:
+ * a review measured 70 times the error there, at a ratio of 8.1, on a rate
+ * that changes axis); the rounding of the update is compensated as on
  * the rate path. Costs a few divisions per update when the durations differ;
  * durations within 1e-6 of each other (relative) count as equal here and on
  * the rate path, with the equal-duration weights and no division. */
@@ -109,8 +112,10 @@ void vsr_att_add_dtheta_dt(vsr_att *s, vsr_vec3 dtheta, float dt);
 /* One rate sample omega_b (rad/s, body) measured at t[k], dt = t[k] - t[k-1]
  * (s) the time since the previous sample. The first rate sample after init
  * (or after delta-angle samples) integrates over its dt back to the attitude
- * given at init: with RECON_CUBIC on the line through the first two samples
- * (final after the second; the first sample held until then), otherwise
+ * given at init: with RECON_CUBIC on the quadratic through the first three
+ * samples (the line through the first two stands in after the second; final
+ * after the third, so that a quadratic rate is exact from there on),
+ * otherwise
  * with its rate held constant. Any positive dt works (jitter, bridged
  * gaps; a spacing ratio beyond 8 between neighbours drops the cubic to lower
  * order there). EULER: q += ½ q⊗ω[k] dt. RK4: one step per sample, rate
