@@ -171,8 +171,9 @@ void vsr_imu_sample_reset(vsr_imu_sample *s, vsr_imu_kind kind);
  * out must hold VSR_CAN_CLASSIC_MAX_FRAMES. */
 size_t vsr_can_encode_classic(const vsr_can_ids *ids, const vsr_imu_sample *s, vsr_can_frame *out);
 /* One FD sample -> one 48-byte IMU_SAMPLE_FD frame (VSR_CAN_FLAG_FD | BRS).
- * Uses dtheta_b, dvel_b, mag_b (when has_mag), temp_c (0 when !has_temp),
- * counter & 0xFF, the u32 seq and the u64 time. The FD frame has no mag
+ * Uses dtheta_b, dvel_b, mag_b (when has_mag), temp_c (when has_temp; "no
+ * reading", 0x8000, otherwise or for a NaN), counter & 0xFF, the u32 seq and
+ * the u64 time. The FD frame has no mag
  * valid or clip bit: a mag with a NaN axis, or with VSR_IMU_VALID_MAG clear,
  * is sent as "no mag" (0x8000), and a saturated mag axis is sent at +-32767
  * without a clip bit. */
