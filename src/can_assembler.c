@@ -135,11 +135,17 @@ static void emit(vsr_can_asm *a, const vsr_imu_sample *s, uint8_t mask, unsigned
     remember(a, s, mask, now);
 }
 
-static void give_up(vsr_can_asm *a, vsr_can_slot *s)
+/* A slot's frames dropped after they were taken (incomplete_frames). */
+static void drop_frames(vsr_can_asm *a, vsr_can_slot *s)
 {
     a->st.incomplete_frames += s->nframes;
-    a->st.incomplete_samples++;
     s->used = 0;
+}
+
+static void give_up(vsr_can_asm *a, vsr_can_slot *s)
+{
+    drop_frames(a, s);
+    a->st.incomplete_samples++;
 }
 
 /* A partial slot opened before s was is stale once s leaves. It is for a
@@ -156,10 +162,7 @@ static void drop_stale(vsr_can_asm *a, const vsr_can_slot *s)
 {
     for (unsigned i = 0; i < VSR_CAN_ASM_SLOTS; i++) {
         vsr_can_slot *x = &a->slot[i];
-        if (x->used && x != s && !slot_complete(x) && x->first_rx_us < s->first_rx_us) {
-            a->st.incomplete_frames += x->nframes;
-            x->used = 0;
-        }
+        if (x->used && x != s && !slot_complete(x) && x->first_rx_us < s->first_rx_us) drop_frames(a, x);
     }
 }
 
@@ -373,8 +376,7 @@ static vsr_can_result push_classic(vsr_can_asm *a, const vsr_can_msg *m, uint64_
     uint8_t bit = (uint8_t)(1u << m->type);
     vsr_can_slot *s = find_slot(a, m->counter);
     if (s != NULL && m->type == VSR_CAN_MSG_TIME && !(s->mask & bit) && stale_before_time(a, s)) {
-        a->st.incomplete_frames += s->nframes;   /* drop_stale's case: not this sample's frames */
-        s->used = 0;
+        drop_frames(a, s);   /* drop_stale's case: not this sample's frames */
         s = NULL;
     }
     if (s != NULL && (s->mask & bit)) {

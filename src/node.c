@@ -352,6 +352,13 @@ static void books_take(vsr_node *n, uint32_t q)
     n->have_top = true;
 }
 
+/* A sample after the newest one (taken or counted invalid) whose u32 time
+ * is below that one's has passed a classic wrap: counted as it passes. */
+static void count_wrap(vsr_node *n, bool classic, uint64_t raw)
+{
+    if (classic && n->have_prev && (uint32_t)(raw & 0xFFFFFFFFu) < (uint32_t)(n->front_raw & 0xFFFFFFFFu)) n->h.time_wraps++;
+}
+
 /* The newest sample taken or counted invalid: later ones must be after it. */
 static void set_front(vsr_node *n, const vsr_imu_sample *s, uint64_t t)
 {
@@ -379,12 +386,12 @@ static void latch(vsr_node *n, const vsr_imu_sample *s, bool taken)
     if (taken && (s->clip & VSR_IMU_CLIP_GYRO)) n->h.samples_clipped++;
 }
 
-/* Makes s (received at host time rx) the current sample of the timeline,
- * taken: its magnetometer reading and clip bits with it. */
-static void advance(vsr_node *n, const vsr_imu_sample *s, bool classic, uint64_t rx)
+/* Makes s (received at host time rx, unwrapped time t) the current sample of
+ * the timeline, taken: its magnetometer reading and clip bits with it. */
+static void advance(vsr_node *n, const vsr_imu_sample *s, uint64_t t, bool classic, uint64_t rx)
 {
     live(n, rx);
-    n->t_prev = time_unwrap(n, classic, s->time_us);
+    n->t_prev = t;
     n->seq_prev = seq_unwrap(n, classic, s->seq);
     n->raw_prev = s->time_us;
     n->seq_raw_prev = (uint16_t)(s->seq & 0xFFFFu);
@@ -423,8 +430,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         if (ahead) books_take(n, q);
         live(n, rx);
         uint64_t t = time_unwrap(n, classic, s->time_us);
-        if (classic && n->have_prev && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->front_raw & 0xFFFFFFFFu))
-            n->h.time_wraps++;   /* unwrapped from here on: counted as it passes */
+        count_wrap(n, classic, s->time_us);
         set_front(n, s, t);
         latch(n, s, false);
         /* More than bridge_max in a row: the attitude is not propagated over
@@ -439,7 +445,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
     if (!n->have_prev && fresh) {
         if (ahead) books_take(n, q);
         else n->seq_top = q;   /* seq inconsistent with the invalid ones before */
-        advance(n, s, classic, rx);
+        advance(n, s, time_unwrap(n, classic, s->time_us), classic, rx);
         n->h.samples_ok++;
         n->rate_last = classic ? s->gyro_b : zero;
         settle_status(n, false);
@@ -487,7 +493,7 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
         n->h.samples_ok++;
         if (ahead) books_take(n, q);
         else n->seq_top = q;   /* old seqs: the books restart here (have_top: a seq not ahead was counted) */
-        advance(n, s, classic, rx);
+        advance(n, s, time_unwrap(n, classic, s->time_us), classic, rx);
         att_restart(n, n->q_good);
         mark_invalid(n);
         n->rate_last = classic ? s->gyro_b : zero;
@@ -526,8 +532,8 @@ static void process_sample(vsr_node *n, const vsr_imu_sample *s, uint64_t rx, ui
      * call: rate_changed takes none of those (per 0: none is steady). */
     bool steady = d - ((uint64_t)(per / 2u) + 1u) < per && n->learn_n == 0;
     if (sd == 1u && next && !steady && n->cfg.period_us == 0) learn_interval(n, d, per);
-    if (classic && (uint32_t)(s->time_us & 0xFFFFFFFFu) < (uint32_t)(n->front_raw & 0xFFFFFFFFu)) n->h.time_wraps++;
-    advance(n, s, classic, rx);
+    count_wrap(n, classic, s->time_us);
+    advance(n, s, n->t_prev + d, classic, rx);
 
     float dt_s = interval_s(n, d);
     uint16_t nb = (uint16_t)(bridged ? miss : 0u);

@@ -1393,8 +1393,7 @@ static void asm_stale_before_time(void)
 
     /* a new sample with a held one's counter, the slots full: the held one
      * leaves first (release), so no partial slot is pushed out */
-    vsr_can_frame f3[4], f4[4], f5[4], g2[4];
-    frames_of(13, 3, false, f3);
+    vsr_can_frame f4[4], f5[4], g2[4];
     frames_of(14, 4, false, f4);
     frames_of(15, 5, false, f5);
     frames_of(27, 2, false, g2);
@@ -1407,7 +1406,6 @@ static void asm_stale_before_time(void)
     push_range(f5, 0, 1, 104);                                   /* four slots in use */
     push_range(g2, 0, 1, 105);                                   /* counter 2 again: 11 goes, 12 leaves */
     VT_CHECK(pop_seqs(seqs, 8) == 1 && seqs[0] == 12u && st->incomplete_samples == 1 && st->frames_pending == 3);
-    (void)f3;
 }
 
 /* 20 000 samples at 1 kHz in wire order, 1 % of the frames lost and 2 % of
